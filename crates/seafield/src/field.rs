@@ -1,0 +1,213 @@
+//! The potential field: attraction to the goal, Khatib repulsion from obstacles.
+//!
+//! # Formulas
+//! - Attraction: U = ½·kp·d², force kp·d towards the goal (paper Eq. 2, 4).
+//! - Repulsion: U = ½·ko·(1/ρ − 1/ρ0)² for ρ ≤ ρ0, else 0; force ko·(1/ρ − 1/ρ0)/ρ²,
+//!   pointing from the obstacle's nearest point to the ship (Eq. 3, 5, read as in Khatib).
+//!
+//! ρ is measured from the safety boundary by default ([`RepulsionFrom::SafetyBoundary`]):
+//! ρ = clearance − safety distance and ρ0 = detection range − safety distance, so the
+//! repulsion grows without bound at the safety distance. With
+//! [`RepulsionFrom::Obstacle`], ρ = clearance and ρ0 = detection range, as printed.
+//!
+//! # Units
+//! Distances in Nm. Forces are in the units the coefficients give them; only their
+//! direction steers the ship.
+
+use crate::geometry::Vec2;
+use crate::index::ObstacleIndex;
+use crate::model::{PlannerConfig, RepulsionFrom, Scenario};
+use crate::obstacle::Nearest;
+
+/// Largest repulsion magnitude: stands in for the infinite force at ρ = 0.
+pub const MAX_REPULSION: f64 = 1e12;
+
+/// The field's coefficients, derived once from a [`PlannerConfig`].
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct FieldParams {
+    /// kp.
+    pub kp: f64,
+    /// ko.
+    pub ko: f64,
+    /// Clearance below which an obstacle repels: the detection range d, Nm.
+    pub detection_range_nm: f64,
+    /// Subtracted from clearance to give ρ: the safety distance or 0, Nm.
+    pub offset_nm: f64,
+}
+
+impl FieldParams {
+    /// The field of a planner configuration.
+    pub fn new(cfg: &PlannerConfig) -> Self {
+        FieldParams {
+            kp: cfg.attraction,
+            ko: cfg.repulsion,
+            detection_range_nm: cfg.detection_range_nm,
+            offset_nm: match cfg.repulsion_from {
+                RepulsionFrom::SafetyBoundary => cfg.safety_distance_nm,
+                RepulsionFrom::Obstacle => 0.0,
+            },
+        }
+    }
+
+    /// Attractive force at `p` towards `target`: kp·(target − p), magnitude kp·d.
+    pub fn attraction(&self, p: Vec2, target: Vec2) -> Vec2 {
+        (target - p) * self.kp
+    }
+
+    /// Magnitude of the repulsion at clearance `clearance_nm`; 0 beyond the detection range.
+    pub fn repulsion_magnitude(&self, clearance_nm: f64) -> f64 {
+        if clearance_nm >= self.detection_range_nm {
+            return 0.0;
+        }
+        let rho = clearance_nm - self.offset_nm;
+        let rho0 = self.detection_range_nm - self.offset_nm;
+        if rho <= 0.0 {
+            return MAX_REPULSION;
+        }
+        (self.ko * (1.0 / rho - 1.0 / rho0) / (rho * rho)).min(MAX_REPULSION)
+    }
+
+    /// Repulsive force at `p` from an obstacle whose nearest point is `nearest`.
+    pub fn repulsion(&self, p: Vec2, nearest: Nearest) -> Vec2 {
+        let m = self.repulsion_magnitude(nearest.clearance_nm);
+        if m == 0.0 {
+            return Vec2::ZERO;
+        }
+        match (p - nearest.point).normalized() {
+            Some(dir) => dir * m,
+            None => Vec2::ZERO,
+        }
+    }
+
+    /// Attractive potential ½·kp·d².
+    pub fn attractive_potential(&self, p: Vec2, target: Vec2) -> f64 {
+        0.5 * self.kp * p.distance_2(target)
+    }
+
+    /// Repulsive potential ½·ko·(1/ρ − 1/ρ0)², 0 beyond the detection range, infinite at
+    /// or inside the boundary ρ = 0.
+    pub fn repulsive_potential(&self, clearance_nm: f64) -> f64 {
+        if clearance_nm >= self.detection_range_nm {
+            return 0.0;
+        }
+        let rho = clearance_nm - self.offset_nm;
+        if rho <= 0.0 {
+            return f64::INFINITY;
+        }
+        let k = 1.0 / rho - 1.0 / (self.detection_range_nm - self.offset_nm);
+        0.5 * self.ko * k * k
+    }
+}
+
+/// The field of a whole scenario, for sampling (figures, analysis). The planner uses the
+/// same [`FieldParams`] formulas on the obstacles near the ship.
+#[derive(Debug)]
+pub struct Field<'a> {
+    params: FieldParams,
+    goal: Vec2,
+    index: ObstacleIndex<'a>,
+    scratch: std::cell::RefCell<Vec<crate::index::Primitive>>,
+}
+
+impl<'a> Field<'a> {
+    /// The field of `scenario`, goal as the attractor.
+    pub fn new(scenario: &'a Scenario) -> Self {
+        Field {
+            params: FieldParams::new(&scenario.planner),
+            goal: scenario.goal.position,
+            index: ObstacleIndex::new(&scenario.obstacles),
+            scratch: Default::default(),
+        }
+    }
+
+    /// The coefficients.
+    pub fn params(&self) -> FieldParams {
+        self.params
+    }
+
+    fn for_each_near(&self, p: Vec2, mut f: impl FnMut(Nearest)) -> bool {
+        if self.index.containing(p).is_some() {
+            return false;
+        }
+        let mut prims = self.scratch.borrow_mut();
+        prims.clear();
+        self.index.primitives_near(p, self.params.detection_range_nm, &mut prims);
+        prims.sort_by_key(|q| q.obstacle);
+        for group in prims.chunk_by(|a, b| a.obstacle == b.obstacle) {
+            let n = group
+                .iter()
+                .map(|q| q.nearest(p))
+                .min_by(|a, b| a.clearance_nm.total_cmp(&b.clearance_nm))
+                .expect("chunks are not empty");
+            f(n);
+        }
+        true
+    }
+
+    /// Total potential at `p` (infinite inside an obstacle or its safety boundary).
+    pub fn potential(&self, p: Vec2) -> f64 {
+        let mut u = self.params.attractive_potential(p, self.goal);
+        let outside = self.for_each_near(p, |n| u += self.params.repulsive_potential(n.clearance_nm));
+        if outside { u } else { f64::INFINITY }
+    }
+
+    /// Resultant force at `p` (zero inside an obstacle).
+    pub fn force(&self, p: Vec2) -> Vec2 {
+        let mut f = self.params.attraction(p, self.goal);
+        let outside = self.for_each_near(p, |n| f += self.params.repulsion(p, n));
+        if outside { f } else { Vec2::ZERO }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn paper() -> FieldParams {
+        FieldParams::new(&PlannerConfig { repulsion_from: RepulsionFrom::Obstacle, ..Default::default() })
+    }
+
+    #[test]
+    fn attraction_points_to_the_goal_with_magnitude_kp_d() {
+        let f = FieldParams { kp: 2.0, ..paper() };
+        let a = f.attraction(Vec2::new(1.0, 1.0), Vec2::new(4.0, 5.0));
+        assert_eq!(a, Vec2::new(6.0, 8.0));
+        assert_eq!(a.norm(), 2.0 * 5.0);
+    }
+
+    #[test]
+    fn repulsion_follows_khatib_and_vanishes_beyond_detection_range() {
+        let f = FieldParams { ko: 3.0, ..paper() };
+        // rho = 1.0, rho0 = 1.5: 3 * (1 - 2/3) / 1 = 1.
+        assert!((f.repulsion_magnitude(1.0) - 1.0).abs() < 1e-12);
+        // rho = 0.5: 3 * (2 - 2/3) / 0.25 = 16.
+        assert!((f.repulsion_magnitude(0.5) - 16.0).abs() < 1e-12);
+        assert_eq!(f.repulsion_magnitude(1.5), 0.0);
+        assert_eq!(f.repulsion_magnitude(7.0), 0.0);
+        // Points from the obstacle to the ship.
+        let n = Nearest { clearance_nm: 1.0, point: Vec2::new(0.0, 0.0) };
+        let r = f.repulsion(Vec2::new(0.0, -1.0), n);
+        assert!((r.x).abs() < 1e-12 && (r.y + 1.0).abs() < 1e-12, "{r:?}");
+        assert_eq!(f.repulsive_potential(1.5), 0.0);
+        assert!((f.repulsive_potential(1.0) - 0.5 * 3.0 / 9.0).abs() < 1e-12);
+    }
+
+    #[test]
+    fn repulsion_is_the_negative_gradient_of_the_potential() {
+        let f = paper();
+        for c in [0.3, 0.7, 1.2, 1.45] {
+            let h = 1e-6;
+            let grad = (f.repulsive_potential(c + h) - f.repulsive_potential(c - h)) / (2.0 * h);
+            assert!((f.repulsion_magnitude(c) + grad).abs() < 1e-4 * f.repulsion_magnitude(c).max(1.0), "{c}");
+        }
+    }
+
+    #[test]
+    fn safety_boundary_reference_shifts_rho() {
+        let f = FieldParams::new(&PlannerConfig::default());
+        // clearance 1.25: rho = 0.25, rho0 = 0.5: 1 * (4 - 2) / 0.0625 = 32.
+        assert!((f.repulsion_magnitude(1.25) - 32.0).abs() < 1e-9);
+        assert_eq!(f.repulsion_magnitude(1.0), MAX_REPULSION);
+        assert_eq!(f.repulsive_potential(0.9), f64::INFINITY);
+    }
+}

@@ -1,0 +1,94 @@
+//! Route metrics computed from the trajectory and the obstacles alone, independently of
+//! the planner's bookkeeping.
+//!
+//! # Units
+//! Nm, s, degrees.
+
+use crate::geometry::Vec2;
+use crate::index::ObstacleIndex;
+use crate::obstacle::Obstacle;
+use crate::plan::TrajectoryPoint;
+use crate::units::turn_deg;
+
+/// The closest approach of a route to any obstacle.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct MinClearance {
+    /// Smallest clearance over every point and segment of the route, Nm.
+    pub clearance_nm: f64,
+    /// Index of the obstacle it belongs to.
+    pub obstacle: usize,
+    /// Index of the route segment (from point `segment` to `segment + 1`), or of the point
+    /// for a route of one point.
+    pub segment: usize,
+}
+
+/// Summary figures of a route.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct RouteMetrics {
+    /// Number of steps (points minus one).
+    pub steps: usize,
+    /// Time from the first to the last point, s.
+    pub duration_s: f64,
+    /// Sum of segment lengths, Nm.
+    pub path_length_nm: f64,
+    /// Closest approach to an obstacle; `None` without obstacles.
+    pub min_clearance: Option<MinClearance>,
+    /// Largest change of course between consecutive steps (the first against the initial
+    /// course), degrees.
+    pub max_course_change_deg: f64,
+}
+
+/// Measures a route against the obstacles.
+pub fn evaluate(points: &[TrajectoryPoint], obstacles: &[Obstacle]) -> RouteMetrics {
+    let index = ObstacleIndex::new(obstacles);
+    let pos: Vec<Vec2> = points.iter().map(|p| p.position).collect();
+    let mut min_clearance: Option<MinClearance> = None;
+    let mut consider = |c: Option<crate::index::ClearanceTo>, segment: usize| {
+        if let Some(c) = c {
+            if min_clearance.is_none_or(|m| c.clearance_nm < m.clearance_nm) {
+                min_clearance = Some(MinClearance { clearance_nm: c.clearance_nm, obstacle: c.obstacle, segment });
+            }
+        }
+    };
+    if pos.len() == 1 {
+        consider(index.nearest(pos[0]), 0);
+    }
+    for (i, w) in pos.windows(2).enumerate() {
+        consider(index.segment_nearest(w[0], w[1]), i);
+    }
+    let max_course_change_deg = points
+        .windows(2)
+        .map(|w| turn_deg(w[0].course_deg, w[1].course_deg).abs())
+        .fold(0.0, f64::max);
+    RouteMetrics {
+        steps: points.len().saturating_sub(1),
+        duration_s: match (points.first(), points.last()) {
+            (Some(a), Some(b)) => b.t_s - a.t_s,
+            _ => 0.0,
+        },
+        path_length_nm: pos.windows(2).map(|w| w[0].distance(w[1])).sum(),
+        min_clearance,
+        max_course_change_deg,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::obstacle::Circle;
+
+    #[test]
+    fn metrics_of_a_dogleg_past_a_circle() {
+        let pt = |t: f64, x: f64, y: f64, c: f64| TrajectoryPoint { t_s: t, position: Vec2::new(x, y), course_deg: c };
+        let route = [pt(0.0, 0.0, 0.0, 0.0), pt(60.0, 0.0, 3.0, 0.0), pt(120.0, 4.0, 6.0, 53.13)];
+        let obstacles = [Obstacle::Circle(Circle { center: Vec2::new(2.0, 1.0), radius_nm: 0.5 })];
+        let m = evaluate(&route, &obstacles);
+        assert_eq!(m.steps, 2);
+        assert_eq!(m.duration_s, 120.0);
+        assert!((m.path_length_nm - 8.0).abs() < 1e-12);
+        let c = m.min_clearance.unwrap();
+        assert!((c.clearance_nm - 1.5).abs() < 1e-12);
+        assert_eq!((c.obstacle, c.segment), (0, 0));
+        assert!((m.max_course_change_deg - 53.13).abs() < 1e-12);
+    }
+}

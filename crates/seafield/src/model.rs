@@ -1,0 +1,372 @@
+//! The scenario: own ship, goal, obstacles, other vessels, planner settings, and their
+//! validation.
+//!
+//! # Units
+//! Positions in Nm (x east, y north), speeds in knots, courses in degrees true, times in
+//! seconds, turn rates in degrees per minute.
+
+use crate::geometry::Vec2;
+use crate::obstacle::{Circle, Obstacle};
+
+/// Own ship at the start of the plan.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Ship {
+    /// Start position, Nm.
+    pub position: Vec2,
+    /// Initial course, degrees true.
+    pub course_deg: f64,
+    /// Constant speed through the water, knots, `> 0`.
+    pub speed_kn: f64,
+    /// Largest rate of turn, degrees per minute; `None` is unlimited.
+    pub max_turn_rate_deg_per_min: Option<f64>,
+}
+
+/// The destination.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Goal {
+    /// Goal position, Nm.
+    pub position: Vec2,
+    /// The paper's d1: the goal counts as reached within this distance, Nm, `> 0`.
+    pub radius_nm: f64,
+}
+
+/// Default goal radius d1, Nm.
+pub const DEFAULT_GOAL_RADIUS_NM: f64 = 0.2;
+
+/// Another ship on constant course and speed. Parsed and validated; the planner does not
+/// yet avoid vessels (a later issue adds dynamic obstacles and COLREGs).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Vessel {
+    /// Position at t = 0, Nm.
+    pub position: Vec2,
+    /// Course, degrees true.
+    pub course_deg: f64,
+    /// Speed, knots, `>= 0`.
+    pub speed_kn: f64,
+    /// Radius of the vessel's own extent, Nm, `>= 0`.
+    pub radius_nm: f64,
+}
+
+/// What the planner does when the field stalls (a local minimum or an oscillation).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum EscapeStrategy {
+    /// Follow the global guide (shortest safe path around the inflated obstacles) waypoint
+    /// by waypoint. Complete: finds a route whenever one exists. The default.
+    #[default]
+    Guide,
+    /// Follow the edge of the obstacle area (the safety boundary), keeping it on one side,
+    /// until the ship is closer to the goal than where it stalled and the way is clear.
+    WallFollow,
+    /// Random movement: a burst of steps on a random admissible course (seeded, repeatable).
+    Random,
+    /// No escape: a stall ends the plan as `Stuck`, as plain potential fields do.
+    None,
+}
+
+impl EscapeStrategy {
+    /// Every strategy with its name in scenario files.
+    pub const ALL: [(EscapeStrategy, &'static str); 4] = [
+        (EscapeStrategy::Guide, "guide"),
+        (EscapeStrategy::WallFollow, "wall-follow"),
+        (EscapeStrategy::Random, "random"),
+        (EscapeStrategy::None, "none"),
+    ];
+    /// The name used in scenario files and reports.
+    pub fn name(self) -> &'static str {
+        Self::ALL.iter().find(|(s, _)| *s == self).map(|(_, n)| *n).unwrap_or("guide")
+    }
+    /// The strategy with this name in scenario files.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.iter().find(|(_, n)| *n == name).map(|(s, _)| *s)
+    }
+}
+
+/// Where the repulsive distance ρ is measured from.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum RepulsionFrom {
+    /// ρ is the distance to the safety boundary (clearance minus the safety distance): the
+    /// repulsion grows without bound as the ship nears the safety distance. The default.
+    #[default]
+    SafetyBoundary,
+    /// ρ is the distance to the obstacle itself, as printed in the paper.
+    Obstacle,
+}
+
+impl RepulsionFrom {
+    /// Every choice with its name in scenario files.
+    pub const ALL: [(RepulsionFrom, &'static str); 2] = [
+        (RepulsionFrom::SafetyBoundary, "safety-boundary"),
+        (RepulsionFrom::Obstacle, "obstacle"),
+    ];
+    /// The name used in scenario files.
+    pub fn name(self) -> &'static str {
+        Self::ALL.iter().find(|(s, _)| *s == self).map(|(_, n)| *n).unwrap_or("safety-boundary")
+    }
+    /// The choice with this name in scenario files.
+    pub fn from_name(name: &str) -> Option<Self> {
+        Self::ALL.iter().find(|(_, n)| *n == name).map(|(s, _)| *s)
+    }
+}
+
+/// Planner settings. [`Default`] gives the paper's values.
+///
+/// The coefficients only set the balance between attraction and repulsion, since the ship
+/// steers along the direction of the resultant force at constant speed.
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlannerConfig {
+    /// kp, attractive coefficient (per Nm): attraction is kp · d_goal.
+    pub attraction: f64,
+    /// ko, repulsive coefficient (Nm³ per Nm of kp): repulsion is ko · (1/ρ − 1/ρ0) / ρ².
+    pub repulsion: f64,
+    /// d, the detection range: obstacles with a smaller clearance repel, Nm (paper: 1.5).
+    pub detection_range_nm: f64,
+    /// The safe passing distance no route may come below, Nm (paper: 1.0).
+    pub safety_distance_nm: f64,
+    /// dt, the time step, s.
+    pub time_step_s: f64,
+    /// Largest number of steps before the plan ends as `StepLimit`.
+    pub max_steps: usize,
+    /// What to do when the field stalls.
+    pub escape: EscapeStrategy,
+    /// Follow the global guide from the start rather than only after a stall.
+    pub follow_guide: bool,
+    /// Where ρ is measured from.
+    pub repulsion_from: RepulsionFrom,
+    /// Seed for the `random` escape, so plans are repeatable.
+    pub seed: u64,
+}
+
+impl Default for PlannerConfig {
+    fn default() -> Self {
+        PlannerConfig {
+            attraction: 1.0,
+            repulsion: 1.0,
+            detection_range_nm: 1.5,
+            safety_distance_nm: 1.0,
+            time_step_s: 30.0,
+            max_steps: 20_000,
+            escape: EscapeStrategy::Guide,
+            follow_guide: false,
+            repulsion_from: RepulsionFrom::SafetyBoundary,
+            seed: 1,
+        }
+    }
+}
+
+/// Everything the planner needs.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Scenario {
+    /// Free text.
+    pub name: Option<String>,
+    /// Own ship.
+    pub ship: Ship,
+    /// Destination.
+    pub goal: Goal,
+    /// Static obstacles.
+    pub obstacles: Vec<Obstacle>,
+    /// Other vessels.
+    pub vessels: Vec<Vessel>,
+    /// Planner settings.
+    pub planner: PlannerConfig,
+}
+
+/// A value in a scenario that cannot be planned with.
+///
+/// `field` is the path of the value as written in a scenario file (`ship.speed`,
+/// `obstacles[2].radius`, 0-based), so file readers can report it as it was written.
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+#[error("{field} = {value}: {problem}")]
+pub struct ValidationError {
+    /// Path of the offending value, e.g. `planner.time_step`.
+    pub field: String,
+    /// The offending value, as text.
+    pub value: String,
+    /// What is wrong with it.
+    pub problem: String,
+}
+
+fn bad(field: impl Into<String>, value: impl ToString, problem: impl Into<String>) -> ValidationError {
+    ValidationError { field: field.into(), value: value.to_string(), problem: problem.into() }
+}
+
+fn fmt_point(p: Vec2) -> String {
+    format!("[{}, {}]", p.x, p.y)
+}
+
+fn finite(field: &str, v: f64) -> Result<(), ValidationError> {
+    if v.is_finite() { Ok(()) } else { Err(bad(field, v, "must be a finite number")) }
+}
+
+fn finite_point(field: &str, p: Vec2) -> Result<(), ValidationError> {
+    if p.is_finite() { Ok(()) } else { Err(bad(field, fmt_point(p), "must be finite numbers")) }
+}
+
+fn positive(field: &str, v: f64) -> Result<(), ValidationError> {
+    finite(field, v)?;
+    if v > 0.0 { Ok(()) } else { Err(bad(field, v, "must be greater than 0")) }
+}
+
+fn non_negative(field: &str, v: f64) -> Result<(), ValidationError> {
+    finite(field, v)?;
+    if v >= 0.0 { Ok(()) } else { Err(bad(field, v, "must not be negative")) }
+}
+
+impl PlannerConfig {
+    /// Checks every setting; field names are those of the `[planner]` table.
+    ///
+    /// # Errors
+    /// The first setting that is not finite, not positive where it must be, or a detection
+    /// range not greater than the safety distance.
+    pub fn validate(&self) -> Result<(), ValidationError> {
+        positive("planner.attraction", self.attraction)?;
+        positive("planner.repulsion", self.repulsion)?;
+        positive("planner.time_step", self.time_step_s)?;
+        non_negative("planner.safety_distance", self.safety_distance_nm)?;
+        positive("planner.detection_range", self.detection_range_nm)?;
+        if self.detection_range_nm <= self.safety_distance_nm {
+            return Err(bad(
+                "planner.detection_range",
+                self.detection_range_nm,
+                format!(
+                    "must be greater than planner.safety_distance ({} Nm)",
+                    self.safety_distance_nm
+                ),
+            ));
+        }
+        if self.max_steps == 0 {
+            return Err(bad("planner.max_steps", 0, "must be at least 1"));
+        }
+        Ok(())
+    }
+}
+
+impl Scenario {
+    /// Checks the whole scenario before planning.
+    ///
+    /// # Errors
+    /// The first bad value: non-finite numbers, speed or time step not positive, negative
+    /// radii or distances, a detection range not greater than the safety distance, a polygon
+    /// with fewer than 3 vertices, zero area or crossing edges, and a start or goal inside an
+    /// obstacle or closer to one than the safety distance.
+    pub fn validate(&self) -> Result<(), ValidationError> {
+        let s = &self.ship;
+        finite_point("ship.position", s.position)?;
+        finite("ship.course", s.course_deg)?;
+        positive("ship.speed", s.speed_kn)?;
+        if let Some(r) = s.max_turn_rate_deg_per_min {
+            positive("ship.max_turn_rate", r)?;
+        }
+        finite_point("goal.position", self.goal.position)?;
+        positive("goal.radius", self.goal.radius_nm)?;
+        self.planner.validate()?;
+        for (i, o) in self.obstacles.iter().enumerate() {
+            validate_obstacle(i, o)?;
+        }
+        for (i, v) in self.vessels.iter().enumerate() {
+            finite_point(&format!("vessels[{i}].position"), v.position)?;
+            finite(&format!("vessels[{i}].course"), v.course_deg)?;
+            non_negative(&format!("vessels[{i}].speed"), v.speed_kn)?;
+            non_negative(&format!("vessels[{i}].radius"), v.radius_nm)?;
+        }
+        let safety = self.planner.safety_distance_nm;
+        for (field, p) in [("ship.position", s.position), ("goal.position", self.goal.position)] {
+            for (i, o) in self.obstacles.iter().enumerate() {
+                let c = o.clearance_nm(p);
+                if c == 0.0 {
+                    return Err(bad(field, fmt_point(p), format!("is inside obstacles[{i}]")));
+                }
+                if c < safety {
+                    return Err(bad(
+                        field,
+                        fmt_point(p),
+                        format!(
+                            "is {c:.3} Nm from obstacles[{i}], closer than the safety distance ({safety} Nm)"
+                        ),
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+fn validate_obstacle(i: usize, o: &Obstacle) -> Result<(), ValidationError> {
+    match o {
+        Obstacle::Circle(Circle { center, radius_nm }) => {
+            finite_point(&format!("obstacles[{i}].center"), *center)?;
+            non_negative(&format!("obstacles[{i}].radius"), *radius_nm)
+        }
+        Obstacle::Polygon(p) => {
+            let field = format!("obstacles[{i}].vertices");
+            let v = p.vertices();
+            if let Some(q) = v.iter().find(|q| !q.is_finite()) {
+                return Err(bad(field, fmt_point(*q), "vertices must be finite numbers"));
+            }
+            if v.len() < 3 {
+                return Err(bad(field, format!("{} distinct vertices", v.len()), "a polygon needs at least 3"));
+            }
+            if p.area_nm2() <= 0.0 {
+                return Err(bad(field, format!("{} vertices", v.len()), "the polygon has zero area"));
+            }
+            if let Some((a, b)) = p.self_intersection() {
+                return Err(bad(
+                    field,
+                    format!("{} vertices", v.len()),
+                    format!("self-intersecting: edge {a} crosses edge {b}"),
+                ));
+            }
+            Ok(())
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::obstacle::Polygon;
+
+    fn scenario() -> Scenario {
+        Scenario {
+            name: None,
+            ship: Ship { position: Vec2::ZERO, course_deg: 0.0, speed_kn: 10.0, max_turn_rate_deg_per_min: None },
+            goal: Goal { position: Vec2::new(0.0, 10.0), radius_nm: 0.2 },
+            obstacles: vec![Obstacle::Circle(Circle { center: Vec2::new(0.0, 5.0), radius_nm: 0.5 })],
+            vessels: vec![],
+            planner: PlannerConfig::default(),
+        }
+    }
+
+    #[test]
+    fn a_good_scenario_validates() {
+        assert_eq!(scenario().validate(), Ok(()));
+    }
+
+    #[test]
+    fn bad_values_name_their_field() {
+        let mut s = scenario();
+        s.ship.speed_kn = 0.0;
+        assert_eq!(s.validate().unwrap_err().field, "ship.speed");
+        let mut s = scenario();
+        s.planner.detection_range_nm = 1.0;
+        assert_eq!(s.validate().unwrap_err().field, "planner.detection_range");
+        let mut s = scenario();
+        s.planner.time_step_s = f64::NAN;
+        assert_eq!(s.validate().unwrap_err().field, "planner.time_step");
+        let mut s = scenario();
+        s.goal.position = Vec2::new(0.0, 5.8);
+        let e = s.validate().unwrap_err();
+        assert_eq!(e.field, "goal.position");
+        assert!(e.problem.contains("safety distance"), "{e}");
+        let mut s = scenario();
+        s.obstacles.push(Obstacle::Polygon(Polygon::new(vec![Vec2::ZERO, Vec2::new(1.0, 0.0)])));
+        assert_eq!(s.validate().unwrap_err().field, "obstacles[1].vertices");
+    }
+
+    #[test]
+    fn strategy_names_round_trip() {
+        for (s, n) in EscapeStrategy::ALL {
+            assert_eq!(EscapeStrategy::from_name(n), Some(s));
+            assert_eq!(s.name(), n);
+        }
+    }
+}

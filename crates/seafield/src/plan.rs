@@ -1,0 +1,93 @@
+//! What a plan returns: the trajectory and how it ended.
+
+use crate::geometry::Vec2;
+use crate::model::EscapeStrategy;
+
+/// One position of the planned route.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TrajectoryPoint {
+    /// Time since the start, s.
+    pub t_s: f64,
+    /// Position, Nm.
+    pub position: Vec2,
+    /// Course steered on the way to this point (the initial course at t = 0), degrees true.
+    pub course_deg: f64,
+}
+
+/// How a plan ended. Not reaching the goal is a result, not an error.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Outcome {
+    /// The ship came within the goal radius d1.
+    Reached,
+    /// The field stalled and the escape strategy could not get out.
+    Stuck {
+        /// Why the planner gave up.
+        reason: String,
+    },
+    /// `max_steps` steps were taken without reaching the goal.
+    StepLimit,
+    /// No safe route exists: the global guide proved it.
+    Unreachable {
+        /// Why, in words (enclosed goal, passage too narrow).
+        reason: String,
+    },
+}
+
+impl Outcome {
+    /// The status word used in reports: `reached`, `stuck`, `step_limit`, `unreachable`.
+    pub fn status(&self) -> &'static str {
+        match self {
+            Outcome::Reached => "reached",
+            Outcome::Stuck { .. } => "stuck",
+            Outcome::StepLimit => "step_limit",
+            Outcome::Unreachable { .. } => "unreachable",
+        }
+    }
+    /// True for [`Outcome::Reached`].
+    pub fn is_reached(&self) -> bool {
+        matches!(self, Outcome::Reached)
+    }
+    /// The reason for a stuck or unreachable outcome.
+    pub fn reason(&self) -> Option<&str> {
+        match self {
+            Outcome::Stuck { reason } | Outcome::Unreachable { reason } => Some(reason),
+            _ => None,
+        }
+    }
+}
+
+/// A stall the planner detected and the escape it started there.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Escape {
+    /// Index of the trajectory point where the stall was detected.
+    pub step: usize,
+    /// Where the ship was, Nm.
+    pub position: Vec2,
+    /// The strategy used.
+    pub strategy: EscapeStrategy,
+}
+
+/// A planned route.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Plan {
+    /// How it ended.
+    pub outcome: Outcome,
+    /// Positions from the start (t = 0) to the last one.
+    pub points: Vec<TrajectoryPoint>,
+    /// Every escape from a stall, in order.
+    pub escapes: Vec<Escape>,
+    /// The global guide used, when one was computed: the shortest safe polyline from the
+    /// start to the goal around the obstacles inflated by the safety distance.
+    pub guide: Option<Vec<Vec2>>,
+}
+
+impl Plan {
+    /// Number of steps taken (points minus the start).
+    pub fn steps(&self) -> usize {
+        self.points.len().saturating_sub(1)
+    }
+    /// Length of the guide polyline, Nm, when a guide was computed.
+    pub fn guide_length_nm(&self) -> Option<f64> {
+        self.guide.as_ref().map(|g| g.windows(2).map(|w| w[0].distance(w[1])).sum())
+    }
+}
