@@ -33,6 +33,9 @@ pub struct FieldParams {
     pub detection_range_nm: f64,
     /// Subtracted from clearance to give ρ: the safety distance or 0, Nm.
     pub offset_nm: f64,
+    /// Weight of the circulating (tangential) part of the repulsion, see
+    /// [`PlannerConfig::circulation`].
+    pub circulation: f64,
 }
 
 impl FieldParams {
@@ -46,6 +49,7 @@ impl FieldParams {
                 RepulsionFrom::SafetyBoundary => cfg.safety_distance_nm,
                 RepulsionFrom::Obstacle => 0.0,
             },
+            circulation: cfg.circulation,
         }
     }
 
@@ -77,6 +81,42 @@ impl FieldParams {
             Some(dir) => dir * m,
             None => Vec2::ZERO,
         }
+    }
+
+    /// Repulsion from one obstacle with its circulating part: the Khatib push `n·m` plus
+    /// `w·m` along the obstacle's boundary, on the side that leads towards `towards` (the
+    /// attraction's direction), where `w = circulation · cos(angle off dead ahead)` for an
+    /// obstacle ahead and 0 for one abeam or astern. A dead-ahead obstacle is passed
+    /// keeping it to starboard, as in the paper's situation 1.
+    pub fn repulsion_circulating(&self, p: Vec2, nearest: Nearest, towards: Vec2) -> Vec2 {
+        let m = self.repulsion_magnitude(nearest.clearance_nm);
+        if m == 0.0 {
+            return Vec2::ZERO;
+        }
+        let Some(n) = (p - nearest.point).normalized() else { return Vec2::ZERO };
+        if self.circulation == 0.0 {
+            return n * m;
+        }
+        // Circulate only around what lies ahead: fading to 0 abeam keeps the force
+        // continuous as the obstacle passes, where the side would otherwise flip.
+        let Some(ahead) = towards.normalized() else { return n * m };
+        let w = self.circulation * (-n.dot(ahead)).max(0.0);
+        if w == 0.0 {
+            return n * m;
+        }
+        let t = n.perp();
+        let along = t.dot(towards);
+        let t = if along > 1e-9 * towards.norm() {
+            t
+        } else if along < -1e-9 * towards.norm() {
+            -t
+        } else if t.dot(towards.perp()) > 0.0 {
+            // Dead ahead: turn to port, leaving the obstacle to starboard.
+            t
+        } else {
+            -t
+        };
+        (n + t * w) * m
     }
 
     /// Attractive potential ½·kp·d².
@@ -154,7 +194,8 @@ impl<'a> Field<'a> {
     /// Resultant force at `p` (zero inside an obstacle).
     pub fn force(&self, p: Vec2) -> Vec2 {
         let mut f = self.params.attraction(p, self.goal);
-        let outside = self.for_each_near(p, |n| f += self.params.repulsion(p, n));
+        let towards = f;
+        let outside = self.for_each_near(p, |n| f += self.params.repulsion_circulating(p, n, towards));
         if outside { f } else { Vec2::ZERO }
     }
 }
@@ -200,6 +241,29 @@ mod tests {
             let grad = (f.repulsive_potential(c + h) - f.repulsive_potential(c - h)) / (2.0 * h);
             assert!((f.repulsion_magnitude(c) + grad).abs() < 1e-4 * f.repulsion_magnitude(c).max(1.0), "{c}");
         }
+    }
+
+    #[test]
+    fn circulation_turns_the_push_towards_the_goal_side() {
+        let f = FieldParams { circulation: 1.0, ..paper() };
+        let p = Vec2::new(0.0, 0.0);
+        // Obstacle dead ahead-right: north-east of the ship, goal north.
+        let n = Nearest { clearance_nm: 1.0, point: Vec2::new(1.0, 1.0) };
+        let r = f.repulsion_circulating(p, n, Vec2::new(0.0, 1.0));
+        let plain = f.repulsion(p, n);
+        let w = 0.5f64.sqrt();
+        assert!((r.norm() - plain.norm() * (1.0 + w * w).sqrt()).abs() < 1e-9);
+        assert!(r.x < 0.0 && r.y > plain.y, "{r:?} vs {plain:?}");
+        // Astern (south-east), it is the plain push.
+        let astern = Nearest { clearance_nm: 1.0, point: Vec2::new(1.0, -1.0) };
+        assert_eq!(f.repulsion_circulating(p, astern, Vec2::new(0.0, 1.0)), f.repulsion(p, astern));
+        // Dead ahead: the ship is sent to port (west).
+        let ahead = Nearest { clearance_nm: 1.0, point: Vec2::new(0.0, 1.0) };
+        let r = f.repulsion_circulating(p, ahead, Vec2::new(0.0, 1.0));
+        assert!(r.x < 0.0, "{r:?}");
+        // Without circulation it is the paper's push.
+        let f0 = FieldParams { circulation: 0.0, ..paper() };
+        assert_eq!(f0.repulsion_circulating(p, n, Vec2::new(0.0, 1.0)), plain);
     }
 
     #[test]

@@ -132,6 +132,12 @@ pub struct PlannerConfig {
     pub follow_guide: bool,
     /// Where ρ is measured from.
     pub repulsion_from: RepulsionFrom,
+    /// Weight of the circulating part of the repulsion: each obstacle's push also turns
+    /// the ship along its boundary, towards the goal's side, by this fraction of the
+    /// repulsion. It removes the head-on stand-off of plain potential fields (where the
+    /// repulsion is straight against the attraction) and so the large course alterations;
+    /// 0 gives the paper's field exactly.
+    pub circulation: f64,
     /// Seed for the `random` escape, so plans are repeatable.
     pub seed: u64,
 }
@@ -148,6 +154,7 @@ impl Default for PlannerConfig {
             escape: EscapeStrategy::Guide,
             follow_guide: false,
             repulsion_from: RepulsionFrom::SafetyBoundary,
+            circulation: 1.0,
             seed: 1,
         }
     }
@@ -221,6 +228,7 @@ impl PlannerConfig {
         positive("planner.attraction", self.attraction)?;
         positive("planner.repulsion", self.repulsion)?;
         positive("planner.time_step", self.time_step_s)?;
+        non_negative("planner.circulation", self.circulation)?;
         non_negative("planner.safety_distance", self.safety_distance_nm)?;
         positive("planner.detection_range", self.detection_range_nm)?;
         if self.detection_range_nm <= self.safety_distance_nm {

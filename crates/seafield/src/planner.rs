@@ -1,35 +1,134 @@
-//! The planner (placeholder).
+//! The planner: the paper's iteration, made safe by construction and complete.
+//!
+//! Each step of `dt` seconds the ship
+//! 1. computes the resultant of the attraction to its target (the goal, or a point on the
+//!    global guide) and the repulsion of the obstacles whose clearance is below the
+//!    detection range ([`crate::field`]);
+//! 2. takes the course of that force, limited by the rate of turn when one is set;
+//! 3. checks the step of V·dt along that course over its whole length: no point of it may
+//!    come closer than the safety distance to any obstacle. With a turn-rate limit the
+//!    state after the step must also keep a safe *escape orbit* (see below). When the
+//!    field's course fails the check, the admissible course nearest to it is taken;
+//! 4. stops within d1 of the goal (the last step may be shorter and lands on the goal).
+//!
+//! # Guarantees
+//! - **Clearance.** Every point and every segment of a returned route keeps at least the
+//!   safety distance from every obstacle: each step is checked before it is taken.
+//! - **Turn-rate limit.** A ship turning at its largest rate with equal steps moves on a
+//!   circle (a regular polygon inscribed in it). A state is *safe* when one of its two
+//!   such orbits (port or starboard) keeps the safety distance; a step is only taken if it
+//!   leads to a safe state, and the hardest turn towards a safe orbit always does, so the
+//!   ship is never carried into a place it cannot turn away from. This needs the initial
+//!   state to be safe; when it is not, steps are still checked but the plan may end stuck.
+//! - **Answer.** The shortest safe path (the global guide, [`crate::guide`]) is computed
+//!   first: when none exists the plan ends `Unreachable` at once. When the field stalls
+//!   (a local minimum, an oscillation), the configured [`EscapeStrategy`] takes over; the
+//!   default follows the guide from where the ship is, which reaches the goal whenever a
+//!   safe route exists and the ship can turn tightly enough to follow it.
+//!
+//! # Units
+//! Nm, knots, s, degrees true.
 
-use crate::model::{Scenario, ValidationError};
-use crate::plan::{Outcome, Plan, TrajectoryPoint};
+use std::collections::VecDeque;
 
-/// A validated scenario ready to plan.
+use crate::field::FieldParams;
+use crate::geometry::Vec2;
+use crate::guide::{GuidePath, shortest_safe_path};
+use crate::index::{ObstacleIndex, Primitive, Shape};
+use crate::model::{EscapeStrategy, Scenario, ValidationError};
+use crate::obstacle::Nearest;
+use crate::plan::{Escape, Outcome, Plan, TrajectoryPoint};
+use crate::units::{course_to_unit, distance_nm, normalize_course_deg, turn_deg, unit_to_course_deg};
+
+/// Slack (Nm) kept above the safety distance when a step is checked, so that an
+/// independent check of the route never sees a value a rounding error below it.
+const CLEARANCE_SLACK_NM: f64 = 1e-9;
+
+/// Stall escapes allowed in one plan before it ends as stuck.
+const MAX_ESCAPES: usize = 25;
+
+/// A validated scenario, indexed and ready to plan.
 #[derive(Debug)]
 pub struct Planner<'a> {
     scenario: &'a Scenario,
+    index: ObstacleIndex<'a>,
+    field: FieldParams,
+    /// V·dt, Nm.
+    step_nm: f64,
+    /// Largest course change in one step, degrees; `None` for unlimited.
+    max_turn_deg: Option<f64>,
+    /// Radius of the hardest-turn orbit, Nm (0 without a limit).
+    orbit_radius_nm: f64,
+    /// Candidate primitives must be gathered this far around the ship, Nm.
+    reach_nm: f64,
+    /// Steps without progress that make a stall.
+    stall_window: usize,
 }
 
 impl<'a> Planner<'a> {
-    /// Validates the scenario and prepares the planner.
+    /// Validates the scenario and builds the obstacle index.
     ///
     /// # Errors
-    /// The first invalid value of the scenario.
+    /// The first invalid value of the scenario ([`Scenario::validate`]).
     pub fn new(scenario: &'a Scenario) -> Result<Self, ValidationError> {
         scenario.validate()?;
-        Ok(Planner { scenario })
-    }
-    /// Plans the route.
-    pub fn plan(&self) -> Plan {
-        let s = self.scenario;
-        Plan {
-            outcome: Outcome::Reached,
-            points: vec![
-                TrajectoryPoint { t_s: 0.0, position: s.ship.position, course_deg: s.ship.course_deg },
-                TrajectoryPoint { t_s: 60.0, position: s.goal.position, course_deg: s.ship.course_deg },
-            ],
-            escapes: vec![],
-            guide: None,
+        let cfg = &scenario.planner;
+        let step_nm = distance_nm(scenario.ship.speed_kn, cfg.time_step_s);
+        if !(step_nm.is_finite() && step_nm > 0.0) {
+            return Err(ValidationError {
+                field: "planner.time_step".into(),
+                value: cfg.time_step_s.to_string(),
+                problem: format!(
+                    "gives a step of {step_nm} Nm at {} kn, which cannot be planned",
+                    scenario.ship.speed_kn
+                ),
+            });
         }
+        let max_turn_deg = scenario
+            .ship
+            .max_turn_rate_deg_per_min
+            .map(|r| r * cfg.time_step_s / 60.0)
+            .filter(|&d| d < 180.0);
+        let orbit_radius_nm = match max_turn_deg {
+            Some(d) => step_nm / (2.0 * (d.to_radians() / 2.0).sin()),
+            None => 0.0,
+        };
+        let reach_nm = cfg.detection_range_nm.max(cfg.safety_distance_nm + step_nm + 2.0 * orbit_radius_nm)
+            + step_nm;
+        let stall_window = ((3.0 * cfg.detection_range_nm / step_nm).ceil() as usize).clamp(20, 400);
+        Ok(Planner {
+            scenario,
+            index: ObstacleIndex::new(&scenario.obstacles),
+            field: FieldParams::new(cfg),
+            step_nm,
+            max_turn_deg,
+            orbit_radius_nm,
+            reach_nm,
+            stall_window,
+        })
+    }
+
+    /// Length of one step, V·dt, Nm.
+    pub fn step_nm(&self) -> f64 {
+        self.step_nm
+    }
+
+    /// The route as a stream of steps: the start first, then one point per step. After
+    /// the last point, [`Steps::outcome`] says how the plan ended.
+    pub fn steps(&self) -> Steps<'_, 'a> {
+        Steps::new(self)
+    }
+
+    /// Plans the whole route.
+    pub fn plan(&self) -> Plan {
+        let mut steps = self.steps();
+        let points: Vec<TrajectoryPoint> = steps.by_ref().collect();
+        let (outcome, escapes, guide) = steps.finish();
+        Plan { outcome, points, escapes, guide }
+    }
+
+    fn safety_nm(&self) -> f64 {
+        self.scenario.planner.safety_distance_nm
     }
 }
 
@@ -39,4 +138,607 @@ impl<'a> Planner<'a> {
 /// The first invalid value of the scenario.
 pub fn plan(scenario: &Scenario) -> Result<Plan, ValidationError> {
     Ok(Planner::new(scenario)?.plan())
+}
+
+/// What steers the ship at the moment.
+#[derive(Debug, Clone)]
+enum Mode {
+    /// The potential field towards the goal.
+    Field,
+    /// Following a guide polyline towards the goal.
+    Guide { path: Vec<Vec2>, cum: Vec<f64>, progress_nm: f64 },
+    /// Following the edge of the obstacle area.
+    Wall { side: f64, stall_goal_nm: f64, steps: usize },
+    /// A burst of random movement.
+    Random { course_deg: f64, steps_left: usize },
+}
+
+/// The obstacles near the ship, refreshed when it has moved far enough.
+#[derive(Debug, Default)]
+struct Nearby {
+    center: Vec2,
+    valid_nm: f64,
+    prims: Vec<Primitive>,
+    loaded: bool,
+}
+
+/// The route as an iterator of points; see [`Planner::steps`].
+#[derive(Debug)]
+pub struct Steps<'p, 'a> {
+    planner: &'p Planner<'a>,
+    position: Vec2,
+    course_deg: f64,
+    t_s: f64,
+    step: usize,
+    /// Points not yet handed out: a stall can still cut them (the withdrawal), so the
+    /// last `stall_window + 1` points wait here. The last one is the ship's state.
+    pending: VecDeque<TrajectoryPoint>,
+    /// Step at which progress was last made.
+    best_step: usize,
+    outcome: Option<Outcome>,
+    mode: Mode,
+    escapes: Vec<Escape>,
+    guide: Option<Vec<Vec2>>,
+    nearby: Nearby,
+    best_goal_nm: f64,
+    since_progress: usize,
+    rng: u64,
+    /// Obstacle nearest the ship after the last step: (clearance, nearest point).
+    scratch: Vec<Nearest>,
+}
+
+impl<'p, 'a> Steps<'p, 'a> {
+    fn new(planner: &'p Planner<'a>) -> Self {
+        let s = planner.scenario;
+        let mut steps = Steps {
+            planner,
+            position: s.ship.position,
+            course_deg: normalize_course_deg(s.ship.course_deg),
+            t_s: 0.0,
+            step: 0,
+            pending: VecDeque::new(),
+            best_step: 0,
+            outcome: None,
+            mode: Mode::Field,
+            escapes: Vec::new(),
+            guide: None,
+            nearby: Nearby::default(),
+            best_goal_nm: s.ship.position.distance(s.goal.position),
+            since_progress: 0,
+            rng: s.planner.seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1,
+            scratch: Vec::new(),
+        };
+        steps.pending.push_back(steps.point());
+        match shortest_safe_path(&s.obstacles, s.ship.position, s.goal.position, planner.safety_nm()) {
+            GuidePath::Path(path) => {
+                if s.planner.follow_guide {
+                    steps.mode = guide_mode(path.clone());
+                }
+                steps.guide = Some(path);
+            }
+            GuidePath::Unreachable { reason } => steps.outcome = Some(Outcome::Unreachable { reason }),
+        }
+        steps
+    }
+
+    /// How the plan ended; `None` while steps remain.
+    pub fn outcome(&self) -> Option<&Outcome> {
+        self.outcome.as_ref()
+    }
+
+    /// Ends the stream: the outcome, the escapes and the start-to-goal guide.
+    fn finish(mut self) -> (Outcome, Vec<Escape>, Option<Vec<Vec2>>) {
+        for _ in self.by_ref() {}
+        let outcome = self.outcome.take().unwrap_or(Outcome::StepLimit);
+        (outcome, self.escapes, self.guide)
+    }
+
+    fn point(&self) -> TrajectoryPoint {
+        TrajectoryPoint { t_s: self.t_s, position: self.position, course_deg: self.course_deg }
+    }
+
+    fn refresh_nearby(&mut self) {
+        let p = self.planner;
+        let n = &mut self.nearby;
+        if n.loaded && n.center.distance(self.position) <= n.valid_nm {
+            return;
+        }
+        let margin = (5.0 * p.step_nm).max(1.0);
+        n.center = self.position;
+        n.valid_nm = margin;
+        n.prims.clear();
+        p.index.primitives_near(self.position, p.reach_nm + margin, &mut n.prims);
+        n.prims.sort_by_key(|q| q.obstacle);
+        n.loaded = true;
+    }
+
+    /// The nearest point of each nearby obstacle within the detection range.
+    fn near_obstacles(&mut self) {
+        self.scratch.clear();
+        let range = self.planner.scenario.planner.detection_range_nm;
+        for group in self.nearby.prims.chunk_by(|a, b| a.obstacle == b.obstacle) {
+            let mut best: Option<Nearest> = None;
+            for q in group {
+                let n = q.nearest(self.position);
+                if best.is_none_or(|b| n.clearance_nm < b.clearance_nm) {
+                    best = Some(n);
+                }
+            }
+            if let Some(b) = best.filter(|b| b.clearance_nm < range) {
+                self.scratch.push(b);
+            }
+        }
+    }
+
+    /// The field's force at the ship towards `target`.
+    fn force(&mut self, target: Vec2) -> Vec2 {
+        self.near_obstacles();
+        let f = &self.planner.field;
+        let mut force = f.attraction(self.position, target);
+        let towards = force;
+        for n in &self.scratch {
+            force += f.repulsion_circulating(self.position, *n, towards);
+        }
+        force
+    }
+
+    /// True when segment `a`–`b` keeps the safety distance from all nearby primitives.
+    fn segment_safe(&self, a: Vec2, b: Vec2) -> bool {
+        let min = self.planner.safety_nm() + CLEARANCE_SLACK_NM;
+        self.nearby.prims.iter().all(|q| q.segment_clearance_nm(a, b) >= min)
+    }
+
+    /// True when the hardest-turn orbit through `p`, whose next chord has course
+    /// `next_deg` and turns to `side` (+1 starboard, −1 port), keeps the safety distance.
+    fn orbit_safe(&self, p: Vec2, next_deg: f64, side: f64) -> bool {
+        let pl = self.planner;
+        let Some(turn) = pl.max_turn_deg else { return true };
+        let r = pl.orbit_radius_nm;
+        let chord = course_to_unit(next_deg);
+        // Centre on the turning side of the chord's perpendicular bisector.
+        let left = chord.perp();
+        let normal = if side > 0.0 { -left } else { left };
+        let center = p + chord * (pl.step_nm / 2.0) + normal * (r * (turn.to_radians() / 2.0).cos());
+        let inner = r * (turn.to_radians() / 2.0).cos();
+        let min = pl.safety_nm() + CLEARANCE_SLACK_NM;
+        self.nearby.prims.iter().all(|q| annulus_distance(q, center, inner, r) >= min)
+    }
+
+    /// True when the state reached by a step on `course` keeps a safe orbit.
+    fn state_safe(&self, to: Vec2, course_deg: f64) -> bool {
+        match self.planner.max_turn_deg {
+            None => true,
+            Some(turn) => {
+                self.orbit_safe(to, course_deg + turn, 1.0) || self.orbit_safe(to, course_deg - turn, -1.0)
+            }
+        }
+    }
+
+    fn admissible(&self, course_deg: f64) -> Option<Vec2> {
+        let to = self.position + course_to_unit(course_deg) * self.planner.step_nm;
+        (self.segment_safe(self.position, to) && self.state_safe(to, course_deg)).then_some(to)
+    }
+
+    /// The admissible course nearest to `desired_deg` within the turn limit, and where
+    /// the step on it ends.
+    fn nearest_admissible(&self, desired_deg: f64) -> Option<(f64, Vec2)> {
+        let (lo, hi) = match self.planner.max_turn_deg {
+            Some(t) => (-t, t),
+            None => (-180.0, 180.0),
+        };
+        let want = turn_deg(self.course_deg, desired_deg).clamp(lo, hi);
+        let c = normalize_course_deg(self.course_deg + want);
+        if let Some(to) = self.admissible(c) {
+            return Some((c, to));
+        }
+        let span = hi - lo;
+        let inc = (span / 360.0).clamp(0.05, 1.0);
+        let mut k = 1;
+        loop {
+            let d = k as f64 * inc;
+            if d > span {
+                break;
+            }
+            let mut any = false;
+            for off in [want + d, want - d] {
+                if off < lo - 1e-9 || off > hi + 1e-9 {
+                    continue;
+                }
+                any = true;
+                let c = normalize_course_deg(self.course_deg + off);
+                if let Some(to) = self.admissible(c) {
+                    return Some((c, to));
+                }
+            }
+            if !any {
+                break;
+            }
+            k += 1;
+        }
+        // The exact limits (the orbit invariant's fallback) and, unlimited, the way back.
+        for off in [lo, hi] {
+            let c = normalize_course_deg(self.course_deg + off);
+            if let Some(to) = self.admissible(c) {
+                return Some((c, to));
+            }
+        }
+        None
+    }
+
+    fn next_random(&mut self) -> f64 {
+        self.rng ^= self.rng << 13;
+        self.rng ^= self.rng >> 7;
+        self.rng ^= self.rng << 17;
+        (self.rng >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// The course the current mode asks for.
+    fn desired_course(&mut self) -> f64 {
+        let goal = self.planner.scenario.goal.position;
+        match self.mode.clone() {
+            Mode::Field => {
+                let f = self.force(goal);
+                if f.norm() > 0.0 { unit_to_course_deg(f) } else { self.course_deg }
+            }
+            Mode::Guide { path, cum, progress_nm } => {
+                let (s, _) = project_on_path(&path, &cum, self.position, progress_nm);
+                let look = (2.0 * self.planner.step_nm).max(self.planner.orbit_radius_nm);
+                let carrot = point_at(&path, &cum, s + look);
+                if let Mode::Guide { progress_nm, .. } = &mut self.mode {
+                    *progress_nm = s;
+                }
+                let d = carrot - self.position;
+                if d.norm() > 0.0 { unit_to_course_deg(d) } else { self.course_deg }
+            }
+            Mode::Wall { side, .. } => {
+                self.near_obstacles();
+                let nearest = self.scratch.iter().min_by(|a, b| a.clearance_nm.total_cmp(&b.clearance_nm)).copied();
+                match nearest.and_then(|n| (self.position - n.point).normalized().map(|dir| (n, dir))) {
+                    Some((n, away)) => {
+                        let cfg = &self.planner.scenario.planner;
+                        let keep = cfg.safety_distance_nm + 0.5 * (cfg.detection_range_nm - cfg.safety_distance_nm);
+                        let along = if side > 0.0 { -away.perp() } else { away.perp() };
+                        let err = (n.clearance_nm - keep) / (cfg.detection_range_nm - cfg.safety_distance_nm);
+                        unit_to_course_deg(along - away * err.clamp(-1.0, 1.0))
+                    }
+                    None => {
+                        let f = self.force(goal);
+                        if f.norm() > 0.0 { unit_to_course_deg(f) } else { self.course_deg }
+                    }
+                }
+            }
+            Mode::Random { course_deg, .. } => course_deg,
+        }
+    }
+
+    /// Records progress; returns true on a stall.
+    fn stalled(&mut self) -> bool {
+        let goal = self.planner.scenario.goal.position;
+        let d = self.position.distance(goal);
+        let progress = match &self.mode {
+            Mode::Guide { path, cum, progress_nm } => {
+                let total = *cum.last().unwrap_or(&0.0);
+                let remaining = total - project_on_path(path, cum, self.position, *progress_nm).0;
+                remaining.min(d)
+            }
+            _ => d,
+        };
+        if progress < self.best_goal_nm - 0.25 * self.planner.step_nm {
+            self.best_goal_nm = progress;
+            self.best_step = self.step;
+            self.since_progress = 0;
+            return false;
+        }
+        self.since_progress += 1;
+        // An oscillation: the last few steps went nowhere.
+        const K: usize = 8;
+        let n = self.pending.len();
+        let shuttling = self.since_progress >= K
+            && n > K
+            && self.pending[n - 1].position.distance(self.pending[n - 1 - K].position) < 2.0 * self.planner.step_nm;
+        shuttling || self.since_progress >= self.planner.stall_window
+    }
+
+    /// Starts an escape after a stall; returns false when there is none to start.
+    fn escape(&mut self) -> bool {
+        let pl = self.planner;
+        let cfg = &pl.scenario.planner;
+        let goal = pl.scenario.goal.position;
+        self.withdraw();
+        self.since_progress = 0;
+        self.best_goal_nm = f64::INFINITY;
+        let in_guide = matches!(self.mode, Mode::Guide { .. });
+        if in_guide || self.escapes.len() >= MAX_ESCAPES || cfg.escape == EscapeStrategy::None {
+            let reason = if in_guide {
+                "stalled while following the global guide (the turn-rate limit may be too tight for it)".to_string()
+            } else if cfg.escape == EscapeStrategy::None {
+                "the potential field stalled in a local minimum and escape = \"none\"".to_string()
+            } else {
+                format!("still no progress after {MAX_ESCAPES} escapes with strategy \"{}\"", cfg.escape.name())
+            };
+            self.outcome = Some(Outcome::Stuck { reason });
+            return false;
+        }
+        self.escapes.push(Escape { step: self.step, position: self.position, strategy: cfg.escape });
+        self.mode = match cfg.escape {
+            EscapeStrategy::Guide | EscapeStrategy::None => {
+                match shortest_safe_path(&pl.scenario.obstacles, self.position, goal, pl.safety_nm()) {
+                    GuidePath::Path(path) => guide_mode(path),
+                    GuidePath::Unreachable { reason } => {
+                        self.outcome = Some(Outcome::Unreachable { reason });
+                        return false;
+                    }
+                }
+            }
+            EscapeStrategy::WallFollow => {
+                self.near_obstacles();
+                let to_goal = goal - self.position;
+                let side = match self.scratch.iter().min_by(|a, b| a.clearance_nm.total_cmp(&b.clearance_nm)) {
+                    Some(n) => {
+                        let away = self.position - n.point;
+                        // Keep the wall on the side that sets off towards the goal first.
+                        if (-away.perp()).dot(to_goal) >= 0.0 { 1.0 } else { -1.0 }
+                    }
+                    None => 1.0,
+                };
+                Mode::Wall { side, stall_goal_nm: to_goal.norm(), steps: 0 }
+            }
+            EscapeStrategy::Random => {
+                let c = self.next_random() * 360.0;
+                Mode::Random { course_deg: c, steps_left: pl.stall_window }
+            }
+        };
+        true
+    }
+
+    /// Leaves a wall-follow or random escape when its end condition holds.
+    fn end_escape_if_done(&mut self) {
+        let goal = self.planner.scenario.goal.position;
+        let done = match &mut self.mode {
+            Mode::Random { steps_left, .. } => {
+                *steps_left = steps_left.saturating_sub(1);
+                *steps_left == 0
+            }
+            Mode::Wall { stall_goal_nm, steps, .. } => {
+                *steps += 1;
+                let closer = self.position.distance(goal) < *stall_goal_nm - self.planner.step_nm;
+                let long = *steps > 20 * self.planner.stall_window;
+                closer || long
+            }
+            _ => false,
+        };
+        if done {
+            if let Mode::Wall { .. } = self.mode {
+                // Only leave the wall when the field itself would move on towards the goal.
+                let f = self.force(goal);
+                if f.dot(goal - self.position) <= 0.0 {
+                    return;
+                }
+            }
+            self.mode = Mode::Field;
+            self.since_progress = 0;
+            self.best_goal_nm = self.position.distance(goal);
+        }
+    }
+
+    /// Cuts the steps taken since the last progress out of the route and puts the ship
+    /// back there: the paper's withdrawal "to a position that excludes the entry into the
+    /// area of obstacles", so a stall leaves no dead end in the returned route.
+    fn withdraw(&mut self) {
+        let front = self.step + 1 - self.pending.len();
+        if self.best_step < front || self.best_step >= self.step {
+            return;
+        }
+        self.pending.truncate(self.best_step - front + 1);
+        let back = *self.pending.back().expect("the best point is pending");
+        self.position = back.position;
+        self.course_deg = back.course_deg;
+        self.t_s = back.t_s;
+        self.step = self.best_step;
+    }
+
+    /// One step: pushes its point to `pending`, or sets the outcome.
+    fn advance(&mut self) {
+        if self.outcome.is_some() {
+            return;
+        }
+        let pl = self.planner;
+        let s = pl.scenario;
+        let goal = s.goal.position;
+        if self.position.distance(goal) <= s.goal.radius_nm {
+            self.outcome = Some(Outcome::Reached);
+            return;
+        }
+        if self.step >= s.planner.max_steps {
+            self.outcome = Some(Outcome::StepLimit);
+            return;
+        }
+        self.refresh_nearby();
+        // The last step lands on the goal when it is within reach, turnable and safe.
+        let to_goal = goal - self.position;
+        if to_goal.norm() <= pl.step_nm {
+            let c = unit_to_course_deg(to_goal);
+            let turn_ok = pl.max_turn_deg.is_none_or(|t| turn_deg(self.course_deg, c).abs() <= t);
+            if turn_ok && self.segment_safe(self.position, goal) {
+                self.t_s += s.planner.time_step_s * to_goal.norm() / pl.step_nm;
+                self.take(goal, c);
+                self.outcome = Some(Outcome::Reached);
+                return;
+            }
+        }
+        let desired = self.desired_course();
+        let Some((course, to)) = self.nearest_admissible(desired) else {
+            self.outcome = Some(Outcome::Stuck {
+                reason: format!(
+                    "no course within the turn limit keeps the safety distance at ({:.3}, {:.3}) Nm",
+                    self.position.x, self.position.y
+                ),
+            });
+            return;
+        };
+        self.t_s += s.planner.time_step_s;
+        self.take(to, course);
+        self.end_escape_if_done();
+        if self.stalled() {
+            // On failure the outcome is set and the stream ends.
+            self.escape();
+        }
+    }
+
+    fn take(&mut self, to: Vec2, course_deg: f64) {
+        self.position = to;
+        self.course_deg = course_deg;
+        self.step += 1;
+        self.pending.push_back(self.point());
+    }
+}
+
+impl Iterator for Steps<'_, '_> {
+    type Item = TrajectoryPoint;
+    fn next(&mut self) -> Option<TrajectoryPoint> {
+        loop {
+            if self.outcome.is_some() || self.pending.len() > self.planner.stall_window + 1 {
+                return self.pending.pop_front();
+            }
+            self.advance();
+        }
+    }
+}
+
+fn guide_mode(path: Vec<Vec2>) -> Mode {
+    let mut cum = Vec::with_capacity(path.len());
+    let mut acc = 0.0;
+    cum.push(0.0);
+    for w in path.windows(2) {
+        acc += w[0].distance(w[1]);
+        cum.push(acc);
+    }
+    Mode::Guide { path, cum, progress_nm: 0.0 }
+}
+
+/// Arc length of the point of `path` nearest to `p`, searching forward from `from_nm`
+/// (never backwards, so a path that doubles back is followed in order).
+fn project_on_path(path: &[Vec2], cum: &[f64], p: Vec2, from_nm: f64) -> (f64, f64) {
+    let mut best = (from_nm, f64::INFINITY);
+    let start = cum.partition_point(|&c| c <= from_nm).saturating_sub(1);
+    for i in start..path.len().saturating_sub(1) {
+        let (a, b) = (path[i], path[i + 1]);
+        let q = crate::geometry::closest_on_segment(p, a, b);
+        let d = p.distance(q);
+        let s = (cum[i] + a.distance(q)).max(from_nm);
+        if d < best.1 {
+            best = (s, d);
+        }
+        // Far past the ship along the path: stop looking.
+        if cum[i] > from_nm + 10.0 && d > best.1 + 10.0 {
+            break;
+        }
+    }
+    best
+}
+
+/// The point at arc length `s_nm` along `path` (clamped to its ends).
+fn point_at(path: &[Vec2], cum: &[f64], s_nm: f64) -> Vec2 {
+    let total = *cum.last().unwrap_or(&0.0);
+    if path.len() < 2 || s_nm >= total {
+        return *path.last().unwrap_or(&Vec2::ZERO);
+    }
+    let i = cum.partition_point(|&c| c <= s_nm).saturating_sub(1).min(path.len() - 2);
+    let len = cum[i + 1] - cum[i];
+    let t = if len > 0.0 { (s_nm - cum[i]) / len } else { 0.0 };
+    path[i] + (path[i + 1] - path[i]) * t
+}
+
+/// Distance from a primitive to the annulus `inner <= |x − center| <= outer`, Nm.
+fn annulus_distance(q: &Primitive, center: Vec2, inner: f64, outer: f64) -> f64 {
+    let (dmin, dmax, shrink) = match q.shape {
+        Shape::Circle { center: c, radius_nm } => {
+            let d = c.distance(center);
+            (d, d, radius_nm)
+        }
+        Shape::Edge { a, b } => {
+            let dmin = crate::geometry::point_segment_distance(center, a, b);
+            (dmin, a.distance(center).max(b.distance(center)), 0.0)
+        }
+    };
+    let gap = if dmax < inner {
+        inner - dmax
+    } else if dmin > outer {
+        dmin - outer
+    } else {
+        0.0
+    };
+    (gap - shrink).max(0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::model::{Goal, PlannerConfig, Ship};
+    use crate::obstacle::{Circle, Obstacle};
+
+    fn scenario(obstacles: Vec<Obstacle>) -> Scenario {
+        Scenario {
+            name: None,
+            ship: Ship { position: Vec2::ZERO, course_deg: 0.0, speed_kn: 10.0, max_turn_rate_deg_per_min: None },
+            goal: Goal { position: Vec2::new(0.0, 12.0), radius_nm: 0.2 },
+            obstacles,
+            vessels: vec![],
+            planner: PlannerConfig::default(),
+        }
+    }
+
+    #[test]
+    fn open_water_goes_straight_to_the_goal() {
+        let s = scenario(vec![]);
+        let p = plan(&s).unwrap();
+        assert!(p.outcome.is_reached());
+        // 12 Nm at 10 kn in 30 s steps: 144 steps of 1/12 Nm.
+        // 12 Nm less d1 = 0.2 Nm at 1/12 Nm a step: 142 steps.
+        assert_eq!(p.steps(), 142);
+        assert!((p.points.last().unwrap().position.y - 142.0 / 12.0).abs() < 1e-9);
+        assert!(p.points.iter().all(|q| q.position.x.abs() < 1e-9));
+        assert!((p.points.last().unwrap().t_s - 142.0 * 30.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn first_point_is_the_start_at_t0() {
+        let s = scenario(vec![]);
+        let p = plan(&s).unwrap();
+        assert_eq!(p.points[0], TrajectoryPoint { t_s: 0.0, position: Vec2::ZERO, course_deg: 0.0 });
+    }
+
+    #[test]
+    fn circle_on_the_track_is_passed_at_the_safety_distance() {
+        let s = scenario(vec![Obstacle::Circle(Circle { center: Vec2::new(0.1, 6.0), radius_nm: 0.5 })]);
+        let p = plan(&s).unwrap();
+        assert!(p.outcome.is_reached(), "{:?}", p.outcome);
+        let m = crate::metrics::evaluate(&p.points, &s.obstacles);
+        assert!(m.min_clearance.unwrap().clearance_nm >= 1.0, "{m:?}");
+        assert!(m.path_length_nm < 12.0 * 1.15, "{m:?}");
+    }
+
+    #[test]
+    fn annulus_distance_of_circles_and_edges() {
+        let c = Primitive { obstacle: 0, shape: Shape::Circle { center: Vec2::new(5.0, 0.0), radius_nm: 0.5 } };
+        assert!((annulus_distance(&c, Vec2::ZERO, 1.0, 2.0) - 2.5).abs() < 1e-12);
+        let inside = Primitive { obstacle: 0, shape: Shape::Circle { center: Vec2::ZERO, radius_nm: 0.2 } };
+        assert!((annulus_distance(&inside, Vec2::ZERO, 1.0, 2.0) - 0.8).abs() < 1e-12);
+        let e = Primitive { obstacle: 0, shape: Shape::Edge { a: Vec2::new(-3.0, 1.5), b: Vec2::new(3.0, 1.5) } };
+        assert_eq!(annulus_distance(&e, Vec2::ZERO, 1.0, 2.0), 0.0);
+    }
+
+    #[test]
+    fn turn_rate_limit_holds_at_every_step() {
+        let mut s = scenario(vec![Obstacle::Circle(Circle { center: Vec2::new(0.0, 6.0), radius_nm: 0.5 })]);
+        s.ship.course_deg = 180.0;
+        s.ship.max_turn_rate_deg_per_min = Some(20.0);
+        let p = plan(&s).unwrap();
+        assert!(p.outcome.is_reached(), "{:?}", p.outcome);
+        for w in p.points.windows(2) {
+            assert!(turn_deg(w[0].course_deg, w[1].course_deg).abs() <= 10.0 + 1e-9);
+        }
+        let m = crate::metrics::evaluate(&p.points, &s.obstacles);
+        assert!(m.min_clearance.unwrap().clearance_nm >= 1.0);
+    }
 }
