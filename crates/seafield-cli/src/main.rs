@@ -1,1 +1,469 @@
-fn main(){}
+//! `seafield`: plans a ship's safe trajectory with artificial potential fields.
+//!
+//! See `seafield --help` and `seafield plan --help`.
+
+mod plot;
+
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
+use std::process::ExitCode;
+
+use anyhow::{Result, anyhow, bail};
+use clap::{Args, Parser, Subcommand};
+use seafield::metrics::{self, RouteMetrics};
+use seafield::{Plan, Scenario};
+use seafield_io::{
+    Report, check_writable, read_scenario, write_atomic, write_report, write_route_csv,
+};
+
+use crate::plot::PlotFormat;
+
+/// Exit code: the goal was reached.
+const EXIT_REACHED: u8 = 0;
+/// Exit code: a plan was made but did not reach the goal.
+const EXIT_NOT_REACHED: u8 = 1;
+/// Exit code: invalid input, arguments, or an output that cannot be written.
+const EXIT_INVALID: u8 = 2;
+/// Exit code: an internal error (a bug).
+const EXIT_INTERNAL: u8 = 70;
+
+const ABOUT: &str = "Plans a ship's safe trajectory with artificial potential fields";
+
+const LONG_ABOUT: &str = "\
+Plans a ship's safe trajectory with artificial potential fields (APF), after Mielniczuk,
+'A method of artificial potential fields for the determination of ship's safe trajectory':
+the ship, at constant speed, steers each time step along the resultant of an attraction to
+its goal and a repulsion from the obstacles within the detection range, keeping at least the
+safety distance from every obstacle, until it is within the goal radius.
+
+Units: nautical miles (Nm) on a local plane with x east and y north, knots, seconds, and
+courses in degrees true (clockwise from north).";
+
+const AFTER_HELP: &str = "\
+Exit codes:
+  0   the goal was reached
+  1   a route was planned but did not reach the goal (stuck, step_limit, unreachable);
+      the report is still written
+  2   invalid scenario, invalid arguments, or an output file that cannot be written
+  70  internal error (a bug; please report it)
+Every failure prints one line on stderr starting with 'seafield: '.
+
+Example:
+  seafield plan examples/paper/situation-1.toml --output report.json --plot route.svg
+
+Run 'seafield plan --help' for the scenario file format.";
+
+const PLAN_LONG_ABOUT: &str = "\
+Plans a route for the scenario in SCENARIO and writes a JSON report of it.
+
+Reads and validates the scenario and checks that every output file can be written before
+planning: nothing is written when the input is invalid, and an existing output file is only
+replaced once its new content is complete. Prints a short summary on stdout.";
+
+const PLAN_AFTER_HELP: &str = "\
+Scenario file (TOML; JSON with the same keys when the name ends in .json):
+  name = \"Situation 1\"               # optional
+  [ship]
+  position = [0.0, 0.0]              # [x, y] Nm (x east, y north)
+  course = 0.0                       # degrees true
+  speed = 10.0                       # knots, > 0
+  max_turn_rate = 60.0               # optional, degrees per minute (default: unlimited)
+  [goal]
+  position = [0.0, 12.0]             # Nm
+  radius = 0.2                       # optional, Nm: reached within this distance
+  [planner]                          # optional; these are the defaults
+  attraction = 1.0                   # kp
+  repulsion = 1.0                    # ko
+  detection_range = 1.5              # Nm, must exceed safety_distance
+  safety_distance = 1.0              # Nm, no route comes closer to an obstacle
+  time_step = 30.0                   # s
+  max_steps = 20000
+  escape = \"guide\"                   # guide, wall-follow, random, none
+  follow_guide = false               # follow the shortest safe path from the start
+  repulsion_from = \"safety-boundary\" # or \"obstacle\" (as in the paper)
+  circulation = 1.0                  # >= 0; 0 is the paper's field
+  seed = 1                           # for the random escape
+  [[obstacles]]                      # any number
+  kind = \"circle\"
+  center = [0.3, 4.0]                # Nm
+  radius = 0.3                       # Nm
+  [[obstacles]]
+  kind = \"polygon\"
+  vertices = [[1.0, 1.0], [2.0, 1.0], [2.0, 2.0]]   # Nm, open or closed ring
+  [[vessels]]                        # parsed and validated, not yet avoided
+  position = [0.0, 20.0]
+  course = 180.0
+  speed = 12.0
+  radius = 0.1
+
+Report (JSON, nothing rounded; s, Nm, degrees):
+  name, status (reached, stuck, step_limit, unreachable), reason, steps, duration_s,
+  path_length_nm, min_clearance_nm, min_clearance_obstacle (0-based index),
+  max_course_change_deg, escapes, escape_points [{step, x, y, strategy}],
+  shortest_safe_length_nm, length_ratio, safety_distance_nm, goal_radius_nm,
+  points [{t, x, y, course}]
+Errors name the file, the key (e.g. obstacles[2].radius, 0-based) and the bad value.
+
+Exit codes:
+  0   the goal was reached
+  1   not reached (stuck, step_limit, unreachable); the report and other outputs are written
+  2   invalid scenario, invalid arguments, or an output file that cannot be written
+  70  internal error
+
+Examples:
+  seafield plan examples/paper/situation-1.toml --output report.json
+  seafield plan examples/paper/situation-1.toml -o report.json --plot route.png --field --csv route.csv";
+
+#[derive(Parser, Debug)]
+#[command(name = "seafield", version, about = ABOUT, long_about = LONG_ABOUT, after_help = AFTER_HELP)]
+#[command(
+    propagate_version = true,
+    subcommand_required = true,
+    arg_required_else_help = false
+)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+enum Command {
+    /// Plan a safe route for a scenario and write its report (and optionally a plot and CSV)
+    #[command(long_about = PLAN_LONG_ABOUT, after_help = PLAN_AFTER_HELP)]
+    Plan(PlanArgs),
+}
+
+#[derive(Args, Debug)]
+struct PlanArgs {
+    /// Scenario file: TOML, or JSON when the name ends in .json
+    #[arg(value_name = "SCENARIO")]
+    scenario: PathBuf,
+    /// Write the JSON report to this file
+    #[arg(short, long, value_name = "REPORT.json")]
+    output: PathBuf,
+    /// Also draw the route; the format (SVG or PNG) follows the file's extension
+    #[arg(long, value_name = "FILE.svg|FILE.png")]
+    plot: Option<PathBuf>,
+    /// Shade the potential field in the plot (needs --plot)
+    #[arg(long, requires = "plot")]
+    field: bool,
+    /// Also write the route as CSV: t_s,x_nm,y_nm,course_deg, one row per point
+    #[arg(long, value_name = "FILE.csv")]
+    csv: Option<PathBuf>,
+}
+
+fn main() -> ExitCode {
+    install_panic_hook();
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) => return clap_exit(&e),
+    };
+    let result = match cli.command {
+        Command::Plan(args) => plan_command(&args),
+    };
+    match result {
+        Ok(code) => ExitCode::from(code),
+        Err(e) => {
+            say(&format!("{e:#}"));
+            ExitCode::from(EXIT_INVALID)
+        }
+    }
+}
+
+/// Prints one line on stderr, prefixed with `seafield: `; a failing stderr is ignored.
+fn say(line: &str) {
+    let line: String = line
+        .chars()
+        .map(|c| if c.is_control() { ' ' } else { c })
+        .collect();
+    let _ = writeln!(io::stderr().lock(), "seafield: {line}");
+}
+
+/// Help and version go to stdout with exit 0; usage errors become one line and exit 2.
+fn clap_exit(e: &clap::Error) -> ExitCode {
+    use clap::error::ErrorKind;
+    match e.kind() {
+        ErrorKind::DisplayHelp | ErrorKind::DisplayVersion => {
+            // A closed stdout is not an error.
+            let _ = e.print();
+            ExitCode::SUCCESS
+        }
+        ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand | ErrorKind::MissingSubcommand => {
+            say(
+                "missing command: try 'seafield plan SCENARIO --output REPORT.json', or 'seafield --help'",
+            );
+            ExitCode::from(EXIT_INVALID)
+        }
+        _ => {
+            say(&clap_line(&e.render().to_string()));
+            ExitCode::from(EXIT_INVALID)
+        }
+    }
+}
+
+/// Clap's message (several paragraphs) as one line: the error, a "similar argument" tip,
+/// and the help to read.
+fn clap_line(text: &str) -> String {
+    let mut message = String::new();
+    let mut tips = Vec::new();
+    let mut command = String::from("seafield");
+    for para in text.split("\n\n") {
+        let para = para
+            .lines()
+            .map(str::trim)
+            .filter(|l| !l.is_empty())
+            .collect::<Vec<_>>()
+            .join(" ");
+        if let Some(m) = para.strip_prefix("error: ") {
+            message = m.trim_end_matches(':').to_owned();
+        } else if let Some(t) = para.strip_prefix("tip: ") {
+            if t.contains("similar") {
+                tips.push(t.to_owned());
+            }
+        } else if let Some(u) = para.strip_prefix("Usage: ") {
+            let words: Vec<&str> = u
+                .split_whitespace()
+                .take_while(|w| !w.starts_with(['-', '<', '[']))
+                .collect();
+            if !words.is_empty() {
+                command = words.join(" ");
+            }
+        }
+    }
+    if message.is_empty() {
+        message = text
+            .lines()
+            .next()
+            .unwrap_or("invalid arguments")
+            .trim()
+            .to_owned();
+    }
+    tips.push(format!("see '{command} --help'"));
+    format!("{message} ({})", tips.join("; "))
+}
+
+fn install_panic_hook() {
+    std::panic::set_hook(Box::new(|info| {
+        let payload = info.payload();
+        let msg = payload
+            .downcast_ref::<&str>()
+            .map(|s| (*s).to_owned())
+            .or_else(|| payload.downcast_ref::<String>().cloned())
+            .unwrap_or_else(|| "unknown error".into());
+        let at = info
+            .location()
+            .map(|l| format!(" at {}:{}", l.file(), l.line()))
+            .unwrap_or_default();
+        say(&format!(
+            "internal error: {msg}{at} (this is a bug; please report it)"
+        ));
+        std::process::exit(i32::from(EXIT_INTERNAL));
+    }));
+}
+
+/// The file names as the user gave them, for messages.
+fn shown(p: &Path) -> String {
+    p.display().to_string()
+}
+
+/// The file a path names, for comparing paths that may not exist yet.
+fn identity(p: &Path) -> PathBuf {
+    if let Ok(c) = std::fs::canonicalize(p) {
+        return c;
+    }
+    let dir = match p.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d,
+        _ => Path::new("."),
+    };
+    match (std::fs::canonicalize(dir), p.file_name()) {
+        (Ok(d), Some(n)) => d.join(n),
+        _ => p.to_owned(),
+    }
+}
+
+/// Checks before planning that no output overwrites the scenario or another output, and
+/// that each can be written.
+fn check_outputs(scenario: &Path, outputs: &[(&str, &Path)]) -> Result<()> {
+    let input = identity(scenario);
+    for (i, (what, p)) in outputs.iter().enumerate() {
+        let id = identity(p);
+        if id == input {
+            bail!("{}: the {what} would overwrite the scenario file", shown(p));
+        }
+        if let Some((other, _)) = outputs[..i].iter().find(|(_, q)| identity(q) == id) {
+            bail!("{}: given both as the {other} and the {what}", shown(p));
+        }
+        check_writable(p)?;
+    }
+    Ok(())
+}
+
+/// Runs `seafield plan`: the exit code of a plan, or an error for invalid input (exit 2).
+fn plan_command(args: &PlanArgs) -> Result<u8> {
+    let scenario = read_scenario(&args.scenario)?;
+    let file = shown(&args.scenario);
+    let plot_format = match &args.plot {
+        Some(p) => Some(PlotFormat::from_path(p).map_err(|m| anyhow!("{}: {m}", shown(p)))?),
+        None => None,
+    };
+    let mut outputs: Vec<(&str, &Path)> = vec![("report", &args.output)];
+    if let Some(p) = &args.csv {
+        outputs.push(("CSV file", p));
+    }
+    if let Some(p) = &args.plot {
+        outputs.push(("plot", p));
+    }
+    check_outputs(&args.scenario, &outputs)?;
+    if !scenario.vessels.is_empty() {
+        let n = scenario.vessels.len();
+        let noun = if n == 1 { "vessel is" } else { "vessels are" };
+        say(&format!(
+            "warning: {file}: {n} {noun} parsed but not yet avoided by the planner"
+        ));
+    }
+
+    let plan = seafield::plan(&scenario).map_err(|e| anyhow!("{file}: {e}"))?;
+    let metrics = metrics::evaluate(&plan.points, &scenario.obstacles);
+    let report = Report::new(&scenario, &plan, &metrics);
+    write_atomic(&args.output, |w| write_report(w, &report))?;
+    if let Some(p) = &args.csv {
+        write_atomic(p, |w| write_route_csv(w, &plan.points))?;
+    }
+    if let (Some(p), Some(format)) = (&args.plot, plot_format) {
+        let title = scenario.name.clone().or_else(|| {
+            args.scenario
+                .file_stem()
+                .map(|s| s.to_string_lossy().into_owned())
+        });
+        plot::write_plot(p, format, &scenario, &plan, args.field, title)?;
+    }
+
+    // The summary is for people; a closed stdout (`| head`) is not an error.
+    let _ = io::stdout()
+        .lock()
+        .write_all(summary(&file, &scenario, &plan, &metrics, &outputs).as_bytes());
+    if plan.outcome.is_reached() {
+        return Ok(EXIT_REACHED);
+    }
+    let reason = match plan.outcome.reason() {
+        Some(r) => r.to_owned(),
+        None => format!(
+            "the goal was not reached in {} steps (planner.max_steps)",
+            scenario.planner.max_steps
+        ),
+    };
+    say(&format!(
+        "{file}: not reached ({}): {reason}",
+        plan.outcome.status()
+    ));
+    Ok(EXIT_NOT_REACHED)
+}
+
+/// Seconds as `1 h 02 min 05 s`, `37 min 30 s`, `45 s`.
+fn duration(s: f64) -> String {
+    if !s.is_finite() || s < 0.0 {
+        return format!("{s} s");
+    }
+    let total = s.round() as u64;
+    let (h, m, sec) = (total / 3600, total / 60 % 60, total % 60);
+    match (h, m) {
+        (0, 0) => format!("{sec} s"),
+        (0, _) => format!("{m} min {sec:02} s"),
+        _ => format!("{h} h {m:02} min {sec:02} s"),
+    }
+}
+
+fn summary(
+    file: &str,
+    scenario: &Scenario,
+    plan: &Plan,
+    m: &RouteMetrics,
+    outputs: &[(&str, &Path)],
+) -> String {
+    let name = scenario
+        .name
+        .as_deref()
+        .map(|n| format!(" ({n})"))
+        .unwrap_or_default();
+    let mut s = format!(
+        "{file}{name}: {} in {} steps, {}\n",
+        plan.outcome.status(),
+        m.steps,
+        duration(m.duration_s)
+    );
+    s += &format!("  length {:.3} Nm", m.path_length_nm);
+    if let Some(g) = plan.guide_length_nm().filter(|&g| g > 0.0) {
+        s += &format!(" (shortest safe {g:.3} Nm)");
+    }
+    match m.min_clearance {
+        Some(c) => {
+            s += &format!(
+                ", min clearance {:.3} Nm to obstacles[{}] (safety distance {} Nm)\n",
+                c.clearance_nm, c.obstacle, scenario.planner.safety_distance_nm
+            )
+        }
+        None => s += ", no obstacles\n",
+    }
+    let files: Vec<String> = outputs.iter().map(|(_, p)| shown(p)).collect();
+    s += &format!("  wrote {}\n", files.join(", "));
+    s
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn durations_read_naturally() {
+        assert_eq!(duration(45.0), "45 s");
+        assert_eq!(duration(2250.0), "37 min 30 s");
+        assert_eq!(duration(3725.0), "1 h 02 min 05 s");
+    }
+
+    #[test]
+    fn clap_errors_become_one_line() {
+        let e = Cli::try_parse_from(["seafield", "plan", "x.toml"]).unwrap_err();
+        let line = clap_line(&e.render().to_string());
+        assert!(!line.contains('\n'), "{line}");
+        assert!(line.contains("--output"), "{line}");
+        let e = Cli::try_parse_from(["seafield", "plan", "x.toml", "-o", "r.json", "--bogus"])
+            .unwrap_err();
+        let line = clap_line(&e.render().to_string());
+        assert!(
+            line.contains("--bogus") && line.contains("seafield plan --help"),
+            "{line}"
+        );
+        let e =
+            Cli::try_parse_from(["seafield", "plan", "x.toml", "--outptu", "r.json"]).unwrap_err();
+        let line = clap_line(&e.render().to_string());
+        assert_eq!(
+            line,
+            "unexpected argument '--outptu' found (a similar argument exists: '--output'; see 'seafield plan --help')"
+        );
+    }
+
+    #[test]
+    fn the_format_in_the_help_parses_and_shows_the_defaults() {
+        let block: String = PLAN_AFTER_HELP
+            .lines()
+            .skip_while(|l| !l.starts_with("Scenario file"))
+            .skip(1)
+            .take_while(|l| !l.trim().is_empty())
+            .map(|l| format!("{}\n", l.trim_start()))
+            .collect();
+        let s = seafield_io::parse_scenario(&block, seafield_io::Format::Toml).unwrap();
+        assert_eq!(
+            s.planner,
+            seafield::PlannerConfig::default(),
+            "update the defaults in the help"
+        );
+        assert_eq!(s.obstacles.len(), 2);
+        assert_eq!(s.vessels.len(), 1);
+    }
+
+    #[test]
+    fn the_cli_definition_is_consistent() {
+        use clap::CommandFactory;
+        Cli::command().debug_assert();
+    }
+}

@@ -1,1 +1,91 @@
-//! io
+//! # seafield-io
+//!
+//! File formats for [`seafield`]: scenarios in TOML or JSON, the JSON report of a plan, the
+//! route as CSV, and safe file output. It works over strings, readers and writers, with a few
+//! small path helpers; it knows nothing of command lines.
+//!
+//! # Scenario format
+//! ```toml
+//! name = "free text"                  # optional
+//! [ship]
+//! position = [0.0, 0.0]               # [x, y] Nm, x east, y north
+//! course = 0.0                        # degrees true
+//! speed = 10.0                        # knots, > 0
+//! max_turn_rate = 60.0                # optional, degrees per minute; absent = unlimited
+//! [goal]
+//! position = [0.0, 12.0]
+//! radius = 0.2                        # optional: d1, Nm
+//! [planner]                           # every key optional, defaults from PlannerConfig
+//! attraction = 1.0                    # kp
+//! repulsion = 1.0                     # ko
+//! detection_range = 1.5               # Nm, > safety_distance
+//! safety_distance = 1.0               # Nm
+//! time_step = 30.0                    # s
+//! max_steps = 20000
+//! escape = "guide"                    # guide, wall-follow, random, none
+//! follow_guide = false
+//! repulsion_from = "safety-boundary"  # or "obstacle"
+//! circulation = 1.0                   # >= 0; 0 is the paper's field
+//! seed = 1
+//! [[obstacles]]
+//! kind = "circle"
+//! center = [0.3, 4.0]
+//! radius = 0.2
+//! [[obstacles]]
+//! kind = "polygon"
+//! vertices = [[1.0, 1.0], [2.0, 1.0], [2.0, 2.0]]  # open or closed ring, either winding
+//! [[vessels]]                         # parsed and validated; not yet avoided
+//! position = [0.0, 20.0]
+//! course = 180.0
+//! speed = 12.0
+//! radius = 0.1                        # optional, default 0
+//! ```
+//! JSON has the same keys and nesting (`{"ship": {"position": [0, 0], ...}, "obstacles":
+//! [{"kind": "circle", ...}]}`); `null` is the same as an absent key. Integers are accepted
+//! wherever a number is.
+//!
+//! # Errors
+//! Every [`ScenarioError`] displays as one line naming the file (when read from one), the
+//! field path (`obstacles[2].radius`, 0-based) and the bad value:
+//! `x.toml: ship.speed = -3: must be greater than 0`,
+//! `x.toml: planner.time_stp: unknown key (did you mean 'time_step'?)`.
+//!
+//! # Example
+//! ```
+//! use seafield_io::{parse_scenario, Format, Report};
+//!
+//! let scenario = parse_scenario(
+//!     r#"
+//!     [ship]
+//!     position = [0, 0]
+//!     course = 0
+//!     speed = 10
+//!     [goal]
+//!     position = [0, 12]
+//!     "#,
+//!     Format::Toml,
+//! )?;
+//! let plan = seafield::plan(&scenario)?;
+//! let metrics = seafield::metrics::evaluate(&plan.points, &scenario.obstacles);
+//! let json = seafield_io::report_to_json(&Report::new(&scenario, &plan, &metrics));
+//! assert!(json.contains("\"status\""));
+//!
+//! let err = parse_scenario("[ship]\nspeed = \"fast\"\n", Format::Toml).unwrap_err();
+//! assert_eq!(err.to_string(), r#"ship.speed: expected a number, found a string "fast""#);
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+mod batched;
+mod csv;
+mod error;
+mod output;
+mod report;
+mod scenario;
+mod schema;
+mod text;
+
+pub use csv::{ROUTE_CSV_HEADER, write_route_csv};
+pub use error::{ScenarioError, ScenarioErrorKind};
+pub use output::{OutputError, check_writable, write_atomic, write_file_atomic};
+pub use report::{EscapePoint, Report, ReportPoint, read_report, report_to_json, write_report};
+pub use scenario::{Format, parse_scenario, parse_scenario_bytes, read_scenario};

@@ -34,6 +34,7 @@
 //! ```
 
 pub mod field;
+pub mod generate;
 pub mod geometry;
 pub mod guide;
 pub mod index;

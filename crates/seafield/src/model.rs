@@ -196,12 +196,19 @@ fn bad(field: impl Into<String>, value: impl ToString, problem: impl Into<String
     ValidationError { field: field.into(), value: value.to_string(), problem: problem.into() }
 }
 
+/// A number as a user would write it: plain, or in exponent form when very large or small
+/// (so `1e308` does not print as 309 digits).
+pub fn fmt_num(v: f64) -> String {
+    let a = v.abs();
+    if a != 0.0 && a.is_finite() && !(1e-6..1e9).contains(&a) { format!("{v:e}") } else { v.to_string() }
+}
+
 fn fmt_point(p: Vec2) -> String {
-    format!("[{}, {}]", p.x, p.y)
+    format!("[{}, {}]", fmt_num(p.x), fmt_num(p.y))
 }
 
 fn finite(field: &str, v: f64) -> Result<(), ValidationError> {
-    if v.is_finite() { Ok(()) } else { Err(bad(field, v, "must be a finite number")) }
+    if v.is_finite() { Ok(()) } else { Err(bad(field, fmt_num(v), "must be a finite number")) }
 }
 
 fn finite_point(field: &str, p: Vec2) -> Result<(), ValidationError> {
@@ -210,12 +217,12 @@ fn finite_point(field: &str, p: Vec2) -> Result<(), ValidationError> {
 
 fn positive(field: &str, v: f64) -> Result<(), ValidationError> {
     finite(field, v)?;
-    if v > 0.0 { Ok(()) } else { Err(bad(field, v, "must be greater than 0")) }
+    if v > 0.0 { Ok(()) } else { Err(bad(field, fmt_num(v), "must be greater than 0")) }
 }
 
 fn non_negative(field: &str, v: f64) -> Result<(), ValidationError> {
     finite(field, v)?;
-    if v >= 0.0 { Ok(()) } else { Err(bad(field, v, "must not be negative")) }
+    if v >= 0.0 { Ok(()) } else { Err(bad(field, fmt_num(v), "must not be negative")) }
 }
 
 impl PlannerConfig {
@@ -234,7 +241,7 @@ impl PlannerConfig {
         if self.detection_range_nm <= self.safety_distance_nm {
             return Err(bad(
                 "planner.detection_range",
-                self.detection_range_nm,
+                fmt_num(self.detection_range_nm),
                 format!(
                     "must be greater than planner.safety_distance ({} Nm)",
                     self.safety_distance_nm
@@ -313,15 +320,15 @@ fn validate_obstacle(i: usize, o: &Obstacle) -> Result<(), ValidationError> {
             if v.len() < 3 {
                 return Err(bad(field, format!("{} distinct vertices", v.len()), "a polygon needs at least 3"));
             }
-            if p.area_nm2() <= 0.0 {
-                return Err(bad(field, format!("{} vertices", v.len()), "the polygon has zero area"));
-            }
             if let Some((a, b)) = p.self_intersection() {
                 return Err(bad(
                     field,
                     format!("{} vertices", v.len()),
                     format!("self-intersecting: edge {a} crosses edge {b}"),
                 ));
+            }
+            if p.area_nm2() <= 0.0 {
+                return Err(bad(field, format!("{} vertices", v.len()), "the polygon has zero area"));
             }
             Ok(())
         }

@@ -44,6 +44,9 @@ use crate::units::{course_to_unit, distance_nm, normalize_course_deg, turn_deg, 
 /// independent check of the route never sees a value a rounding error below it.
 const CLEARANCE_SLACK_NM: f64 = 1e-9;
 
+/// How many stall windows of points a withdrawal may cut.
+const HISTORY_WINDOWS: usize = 8;
+
 /// Stall escapes allowed in one plan before it ends as stuck.
 const MAX_ESCAPES: usize = 25;
 
@@ -77,10 +80,11 @@ impl<'a> Planner<'a> {
         if !(step_nm.is_finite() && step_nm > 0.0) {
             return Err(ValidationError {
                 field: "planner.time_step".into(),
-                value: cfg.time_step_s.to_string(),
+                value: crate::model::fmt_num(cfg.time_step_s),
                 problem: format!(
-                    "gives a step of {step_nm} Nm at {} kn, which cannot be planned",
-                    scenario.ship.speed_kn
+                    "gives a step of {} Nm at {} kn, which cannot be planned",
+                    crate::model::fmt_num(step_nm),
+                    crate::model::fmt_num(scenario.ship.speed_kn)
                 ),
             });
         }
@@ -171,7 +175,8 @@ pub struct Steps<'p, 'a> {
     t_s: f64,
     step: usize,
     /// Points not yet handed out: a stall can still cut them (the withdrawal), so the
-    /// last `stall_window + 1` points wait here. The last one is the ship's state.
+    /// last `HISTORY_WINDOWS * stall_window + 1` points wait here. The last one is the
+    /// ship's state.
     pending: VecDeque<TrajectoryPoint>,
     /// Step at which progress was last made.
     best_step: usize,
@@ -524,17 +529,49 @@ impl<'p, 'a> Steps<'p, 'a> {
     /// Cuts the steps taken since the last progress out of the route and puts the ship
     /// back there: the paper's withdrawal "to a position that excludes the entry into the
     /// area of obstacles", so a stall leaves no dead end in the returned route.
+    ///
+    /// The point to go back to is the pending one from which the route looks shortest:
+    /// the steps sailed to it plus the cheapest join onto the start-to-goal guide (a
+    /// straight line to one of its vertices, then along it). Without a guide it is the
+    /// point of best progress.
     fn withdraw(&mut self) {
         let front = self.step + 1 - self.pending.len();
-        if self.best_step < front || self.best_step >= self.step {
+        let keep = match &self.guide {
+            Some(guide) if guide.len() >= 2 => {
+                let mut remaining = vec![0.0; guide.len()];
+                for j in (0..guide.len() - 1).rev() {
+                    remaining[j] = remaining[j + 1] + guide[j].distance(guide[j + 1]);
+                }
+                let step_nm = self.planner.step_nm;
+                let cost = |i: usize, p: Vec2| {
+                    let join = guide
+                        .iter()
+                        .zip(&remaining)
+                        .map(|(g, r)| p.distance(*g) + r)
+                        .fold(f64::INFINITY, f64::min);
+                    (front + i) as f64 * step_nm + join
+                };
+                let mut best = (self.pending.len() - 1, f64::INFINITY);
+                for (i, q) in self.pending.iter().enumerate() {
+                    let c = cost(i, q.position);
+                    if c < best.1 - 1e-9 {
+                        best = (i, c);
+                    }
+                }
+                best.0
+            }
+            _ if self.best_step >= front => self.best_step - front,
+            _ => return,
+        };
+        if keep + 1 >= self.pending.len() {
             return;
         }
-        self.pending.truncate(self.best_step - front + 1);
+        self.pending.truncate(keep + 1);
         let back = *self.pending.back().expect("the best point is pending");
         self.position = back.position;
         self.course_deg = back.course_deg;
         self.t_s = back.t_s;
-        self.step = self.best_step;
+        self.step = front + keep;
     }
 
     /// One step: pushes its point to `pending`, or sets the outcome.
@@ -597,7 +634,7 @@ impl Iterator for Steps<'_, '_> {
     type Item = TrajectoryPoint;
     fn next(&mut self) -> Option<TrajectoryPoint> {
         loop {
-            if self.outcome.is_some() || self.pending.len() > self.planner.stall_window + 1 {
+            if self.outcome.is_some() || self.pending.len() > HISTORY_WINDOWS * self.planner.stall_window + 1 {
                 return self.pending.pop_front();
             }
             self.advance();

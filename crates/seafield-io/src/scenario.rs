@@ -1,0 +1,459 @@
+//! Reading scenarios from TOML or JSON.
+
+use std::fmt;
+use std::path::Path;
+
+use seafield::model::DEFAULT_GOAL_RADIUS_NM;
+use seafield::{
+    Circle, EscapeStrategy, Goal, Obstacle, PlannerConfig, Polygon, RepulsionFrom, Scenario, Ship,
+    ValidationError, Vec2, Vessel,
+};
+use serde::Deserialize;
+
+use crate::batched;
+use crate::error::{ScenarioError, ScenarioErrorKind as Kind};
+use crate::schema::{self, CIRCLE_KEYS, Node, POLYGON_KEYS};
+use crate::text::{join_lines, suggest};
+
+/// The syntax of a scenario file.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum Format {
+    /// TOML, the default.
+    #[default]
+    Toml,
+    /// JSON, with the same keys and nesting as the TOML form.
+    Json,
+}
+
+impl Format {
+    /// JSON for a file name ending in `.json` (any case), TOML for anything else.
+    pub fn from_path(path: &Path) -> Format {
+        match path.extension() {
+            Some(e) if e.eq_ignore_ascii_case("json") => Format::Json,
+            _ => Format::Toml,
+        }
+    }
+}
+
+impl fmt::Display for Format {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Format::Toml => "TOML",
+            Format::Json => "JSON",
+        })
+    }
+}
+
+// The raw file structure. Every key is optional here so that a missing key is reported by
+// `build` with its path; unknown keys and wrong types make the typed parse fail, and then
+// `schema::find_problem` says where. Keep in step with the tables in `schema.rs`.
+
+#[derive(Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawScenario {
+    name: Option<String>,
+    ship: Option<RawShip>,
+    goal: Option<RawGoal>,
+    planner: Option<RawPlanner>,
+    pub(crate) obstacles: Option<Vec<RawObstacle>>,
+    vessels: Option<Vec<RawVessel>>,
+}
+
+#[derive(Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawShip {
+    position: Option<Vec<f64>>,
+    course: Option<f64>,
+    speed: Option<f64>,
+    max_turn_rate: Option<f64>,
+}
+
+#[derive(Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawGoal {
+    position: Option<Vec<f64>>,
+    radius: Option<f64>,
+}
+
+#[derive(Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawPlanner {
+    attraction: Option<f64>,
+    repulsion: Option<f64>,
+    detection_range: Option<f64>,
+    safety_distance: Option<f64>,
+    time_step: Option<f64>,
+    max_steps: Option<u64>,
+    escape: Option<String>,
+    follow_guide: Option<bool>,
+    repulsion_from: Option<String>,
+    circulation: Option<f64>,
+    seed: Option<u64>,
+}
+
+#[derive(Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawObstacle {
+    kind: Option<String>,
+    center: Option<Vec<f64>>,
+    radius: Option<f64>,
+    vertices: Option<Vec<Vec<f64>>>,
+}
+
+#[derive(Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub(crate) struct RawVessel {
+    position: Option<Vec<f64>>,
+    course: Option<f64>,
+    speed: Option<f64>,
+    radius: Option<f64>,
+}
+
+/// Parses a scenario from text and validates it.
+///
+/// # Errors
+/// Empty or binary text, a syntax error, an unknown key, a value of the wrong type, a
+/// missing table or key, a position without two components, or a value that
+/// [`Scenario::validate`] refuses (NaN and infinities included). The error has no file name;
+/// [`read_scenario`] adds it.
+pub fn parse_scenario(text: &str, format: Format) -> Result<Scenario, ScenarioError> {
+    parse(text, format).map_err(ScenarioError::new)
+}
+
+/// Parses a scenario from raw bytes, which must be UTF-8 text (a leading byte-order mark is
+/// ignored), and validates it.
+///
+/// # Errors
+/// As [`parse_scenario`], and binary data or text that is not UTF-8.
+pub fn parse_scenario_bytes(bytes: &[u8], format: Format) -> Result<Scenario, ScenarioError> {
+    let text = decode(bytes).map_err(ScenarioError::new)?;
+    parse_scenario(text, format)
+}
+
+/// Reads and validates a scenario file: JSON when the name ends in `.json`, TOML otherwise.
+///
+/// # Errors
+/// As [`parse_scenario_bytes`], and a file that cannot be read; every error names the file.
+pub fn read_scenario(path: &Path) -> Result<Scenario, ScenarioError> {
+    let bytes = std::fs::read(path)
+        .map_err(|error| ScenarioError::new(Kind::Read { error }).with_path(path))?;
+    parse_scenario_bytes(&bytes, Format::from_path(path)).map_err(|e| e.with_path(path))
+}
+
+/// The text of a file, or why it is not text.
+fn decode(bytes: &[u8]) -> Result<&str, Kind> {
+    let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(bytes);
+    let head = &bytes[..bytes.len().min(8192)];
+    if head.contains(&0) {
+        return Err(Kind::Binary);
+    }
+    match std::str::from_utf8(bytes) {
+        Ok(s) => Ok(s),
+        Err(e) => {
+            // Mostly control or non-ASCII bytes: binary. A few: text in another encoding.
+            let odd = head
+                .iter()
+                .filter(|&&b| b >= 0x80 || (b < 0x20 && !matches!(b, b'\t' | b'\n' | b'\r' | 0x0c)))
+                .count();
+            if odd * 10 > head.len() {
+                return Err(Kind::Binary);
+            }
+            let good = &bytes[..e.valid_up_to()];
+            let line = 1 + good.iter().filter(|&&b| b == b'\n').count();
+            let line_start = good.iter().rposition(|&b| b == b'\n').map_or(0, |i| i + 1);
+            let column =
+                1 + std::str::from_utf8(&good[line_start..]).map_or(0, |s| s.chars().count());
+            Err(Kind::NotUtf8 { line, column })
+        }
+    }
+}
+
+fn parse(text: &str, format: Format) -> Result<Scenario, Kind> {
+    let text = text.strip_prefix('\u{feff}').unwrap_or(text);
+    if text.contains('\0') {
+        return Err(Kind::Binary);
+    }
+    if text.trim().is_empty() {
+        return Err(Kind::Empty);
+    }
+    let batched = match format {
+        Format::Toml if text.len() >= batched::MIN_BATCHED_BYTES => batched::parse_toml(text),
+        _ => None,
+    };
+    if let Some(raw) = batched {
+        return build(raw, format);
+    }
+    let raw = match format {
+        Format::Toml => toml::from_str::<RawScenario>(text).map_err(|e| diagnose_toml(text, &e))?,
+        Format::Json => {
+            serde_json::from_str::<RawScenario>(text).map_err(|e| diagnose_json(text, &e))?
+        }
+    };
+    build(raw, format)
+}
+
+/// Why the typed TOML parse failed: a syntax error, or the first key or value that does not
+/// fit the format.
+fn diagnose_toml(text: &str, typed: &toml::de::Error) -> Kind {
+    match toml::from_str::<toml::Table>(text) {
+        Err(e) => {
+            let (line, column) = e.span().map_or((0, 0), |s| line_column(text, s.start));
+            let mut message = join_lines(e.message());
+            if message == "duplicate key" {
+                // Name the key: the span covers it.
+                if let Some(k) = e
+                    .span()
+                    .and_then(|s| text.get(s))
+                    .filter(|k| k.len() <= 100 && !k.contains('\n'))
+                {
+                    message = format!(
+                        "duplicate key '{}'",
+                        crate::text::key(k.trim_matches(['"', '\'']))
+                    );
+                }
+            }
+            Kind::Syntax {
+                format: Format::Toml,
+                line,
+                column,
+                message,
+            }
+        }
+        Ok(table) => schema::find_problem(&Node::from(table), Format::Toml).unwrap_or_else(|| {
+            let at = typed.span().map(|s| line_column(text, s.start));
+            Kind::Other(match at {
+                Some((l, c)) => format!("line {l}, column {c}: {}", join_lines(typed.message())),
+                None => join_lines(typed.message()),
+            })
+        }),
+    }
+}
+
+fn diagnose_json(text: &str, typed: &serde_json::Error) -> Kind {
+    match serde_json::from_str::<serde_json::Value>(text) {
+        Err(e) => Kind::Syntax {
+            format: Format::Json,
+            line: e.line(),
+            column: e.column(),
+            message: json_message(&e),
+        },
+        Ok(value) => schema::find_problem(&Node::from(value), Format::Json).unwrap_or_else(|| {
+            Kind::Other(format!(
+                "line {}, column {}: {}",
+                typed.line(),
+                typed.column(),
+                json_message(typed)
+            ))
+        }),
+    }
+}
+
+/// serde_json's message without its " at line L column C" tail.
+fn json_message(e: &serde_json::Error) -> String {
+    let s = e.to_string();
+    let s = match s.rfind(" at line ") {
+        Some(i) if e.line() > 0 => &s[..i],
+        _ => &s,
+    };
+    join_lines(s)
+}
+
+/// 1-based line and column (in characters) of byte offset `at`.
+fn line_column(text: &str, at: usize) -> (usize, usize) {
+    let mut at = at.min(text.len());
+    while !text.is_char_boundary(at) {
+        at -= 1;
+    }
+    let before = &text[..at];
+    let line = 1 + before.bytes().filter(|&b| b == b'\n').count();
+    let start = before.rfind('\n').map_or(0, |i| i + 1);
+    (line, 1 + before[start..].chars().count())
+}
+
+fn required<T>(v: Option<T>, path: impl FnOnce() -> String) -> Result<T, Kind> {
+    v.ok_or_else(|| Kind::MissingKey { path: path() })
+}
+
+fn point(v: &[f64], path: impl FnOnce() -> String) -> Result<Vec2, Kind> {
+    match *v {
+        [x, y] => Ok(Vec2::new(x, y)),
+        _ => Err(Kind::WrongLength {
+            path: path(),
+            found: v.len(),
+        }),
+    }
+}
+
+fn name<T: Copy>(
+    value: &str,
+    path: &str,
+    what: &'static str,
+    all: &[(T, &'static str)],
+) -> Result<T, Kind> {
+    if let Some((t, _)) = all.iter().find(|(_, n)| *n == value) {
+        return Ok(*t);
+    }
+    let names: Vec<&'static str> = all.iter().map(|(_, n)| *n).collect();
+    Err(unknown_name(value, path, what, names))
+}
+
+fn unknown_name(value: &str, path: &str, what: &'static str, names: Vec<&'static str>) -> Kind {
+    Kind::UnknownName {
+        path: path.to_owned(),
+        value: value.to_owned(),
+        what,
+        suggestion: suggest(value, &names),
+        expected: names,
+    }
+}
+
+fn build(raw: RawScenario, format: Format) -> Result<Scenario, Kind> {
+    let s = raw.ship.ok_or(Kind::MissingTable {
+        name: "ship",
+        format,
+    })?;
+    let ship = Ship {
+        position: point(&required(s.position, || "ship.position".into())?, || {
+            "ship.position".into()
+        })?,
+        course_deg: required(s.course, || "ship.course".into())?,
+        speed_kn: required(s.speed, || "ship.speed".into())?,
+        max_turn_rate_deg_per_min: s.max_turn_rate,
+    };
+    let g = raw.goal.ok_or(Kind::MissingTable {
+        name: "goal",
+        format,
+    })?;
+    let goal = Goal {
+        position: point(&required(g.position, || "goal.position".into())?, || {
+            "goal.position".into()
+        })?,
+        radius_nm: g.radius.unwrap_or(DEFAULT_GOAL_RADIUS_NM),
+    };
+    let planner = build_planner(raw.planner)?;
+    let obstacles = raw
+        .obstacles
+        .unwrap_or_default()
+        .into_iter()
+        .enumerate()
+        .map(|(i, o)| build_obstacle(i, o))
+        .collect::<Result<Vec<_>, _>>()?;
+    let vessels = raw
+        .vessels
+        .unwrap_or_default()
+        .into_iter()
+        .enumerate()
+        .map(|(i, v)| {
+            let p = |k: &str| format!("vessels[{i}].{k}");
+            Ok(Vessel {
+                position: point(&required(v.position, || p("position"))?, || p("position"))?,
+                course_deg: required(v.course, || p("course"))?,
+                speed_kn: required(v.speed, || p("speed"))?,
+                radius_nm: v.radius.unwrap_or(0.0),
+            })
+        })
+        .collect::<Result<Vec<_>, Kind>>()?;
+    let scenario = Scenario {
+        name: raw.name,
+        ship,
+        goal,
+        obstacles,
+        vessels,
+        planner,
+    };
+    scenario.validate().map_err(Kind::Invalid)?;
+    Ok(scenario)
+}
+
+fn build_planner(raw: Option<RawPlanner>) -> Result<PlannerConfig, Kind> {
+    // Start from the defaults so that settings without a key keep them.
+    let mut c = PlannerConfig::default();
+    let Some(p) = raw else { return Ok(c) };
+    let set = |slot: &mut f64, v: Option<f64>| {
+        if let Some(v) = v {
+            *slot = v;
+        }
+    };
+    set(&mut c.attraction, p.attraction);
+    set(&mut c.repulsion, p.repulsion);
+    set(&mut c.detection_range_nm, p.detection_range);
+    set(&mut c.safety_distance_nm, p.safety_distance);
+    set(&mut c.time_step_s, p.time_step);
+    set(&mut c.circulation, p.circulation);
+    if let Some(n) = p.max_steps {
+        c.max_steps = usize::try_from(n).map_err(|_| {
+            Kind::Invalid(ValidationError {
+                field: "planner.max_steps".into(),
+                value: n.to_string(),
+                problem: "is too large".into(),
+            })
+        })?;
+    }
+    if let Some(e) = p.escape {
+        c.escape = name(
+            &e,
+            "planner.escape",
+            "escape strategy",
+            &EscapeStrategy::ALL,
+        )?;
+    }
+    if let Some(b) = p.follow_guide {
+        c.follow_guide = b;
+    }
+    if let Some(r) = p.repulsion_from {
+        c.repulsion_from = name(
+            &r,
+            "planner.repulsion_from",
+            "repulsion origin",
+            &RepulsionFrom::ALL,
+        )?;
+    }
+    if let Some(s) = p.seed {
+        c.seed = s;
+    }
+    Ok(c)
+}
+
+fn build_obstacle(i: usize, o: RawObstacle) -> Result<Obstacle, Kind> {
+    let p = |k: &str| format!("obstacles[{i}].{k}");
+    let kind = required(o.kind, || p("kind"))?;
+    let not_for = |key: &str, kind: &'static str, allowed: &[&'static str]| Kind::KeyNotForKind {
+        path: p(key),
+        kind,
+        allowed: allowed.to_vec(),
+    };
+    match kind.as_str() {
+        "circle" => {
+            if o.vertices.is_some() {
+                return Err(not_for("vertices", "circle", CIRCLE_KEYS));
+            }
+            let center = point(&required(o.center, || p("center"))?, || p("center"))?;
+            let radius_nm = required(o.radius, || p("radius"))?;
+            Ok(Obstacle::Circle(Circle { center, radius_nm }))
+        }
+        "polygon" => {
+            if o.center.is_some() {
+                return Err(not_for("center", "polygon", POLYGON_KEYS));
+            }
+            if o.radius.is_some() {
+                return Err(not_for("radius", "polygon", POLYGON_KEYS));
+            }
+            let vertices = required(o.vertices, || p("vertices"))?
+                .iter()
+                .enumerate()
+                .map(|(j, v)| point(v, || format!("obstacles[{i}].vertices[{j}]")))
+                .collect::<Result<Vec<_>, _>>()?;
+            Ok(Obstacle::Polygon(Polygon::new(vertices)))
+        }
+        other => Err(unknown_name(
+            other,
+            &p("kind"),
+            "obstacle kind",
+            vec!["circle", "polygon"],
+        )),
+    }
+}
+
+#[cfg(test)]
+#[path = "scenario_tests.rs"]
+mod tests;

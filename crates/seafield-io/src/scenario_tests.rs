@@ -1,0 +1,703 @@
+//! Tests of scenario parsing: every error path with its exact message.
+
+use super::*;
+use crate::schema::{GOAL, OBSTACLE, PLANNER, SHIP, TOP, VESSEL};
+
+const GOOD: &str = "\
+[ship]
+position = [0, 0]
+course = 0
+speed = 10
+[goal]
+position = [0, 12]
+";
+
+fn toml_err(text: &str) -> String {
+    match parse_scenario(text, Format::Toml) {
+        Ok(s) => panic!("parsed: {s:?}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+fn json_err(text: &str) -> String {
+    match parse_scenario(text, Format::Json) {
+        Ok(s) => panic!("parsed: {s:?}"),
+        Err(e) => e.to_string(),
+    }
+}
+
+/// GOOD with `extra` appended.
+fn with(extra: &str) -> String {
+    format!("{GOOD}{extra}")
+}
+
+/// GOOD with the first `from` replaced by `to`.
+fn replaced(from: &str, to: &str) -> String {
+    assert!(GOOD.contains(from), "{from}");
+    GOOD.replacen(from, to, 1)
+}
+
+const FULL: &str = r#"
+name = "all keys"
+[ship]
+position = [0.0, 0.0]
+course = 10
+speed = 10.5
+max_turn_rate = 60
+[goal]
+position = [0.0, 12.0]
+radius = 0.3
+[planner]
+attraction = 2
+repulsion = 3.5
+detection_range = 2.0
+safety_distance = 0.5
+time_step = 10
+max_steps = 500
+escape = "wall-follow"
+follow_guide = true
+repulsion_from = "obstacle"
+circulation = 0
+seed = 7
+[[obstacles]]
+kind = "circle"
+center = [3, 4.0]
+radius = 0.25
+[[obstacles]]
+kind = "polygon"
+vertices = [[5.0, 5.0], [6.0, 5.0], [6.0, 6.0], [5.0, 5.0]]
+[[vessels]]
+position = [0.0, 20.0]
+course = 180.0
+speed = 12.0
+radius = 0.1
+[[vessels]]
+position = [1, 20]
+course = 0
+speed = 0
+"#;
+
+#[test]
+fn every_key_is_read_and_integers_are_numbers() {
+    let s = parse_scenario(FULL, Format::Toml).unwrap();
+    assert_eq!(s.name.as_deref(), Some("all keys"));
+    assert_eq!(s.ship.position, Vec2::new(0.0, 0.0));
+    assert_eq!(s.ship.course_deg, 10.0);
+    assert_eq!(s.ship.speed_kn, 10.5);
+    assert_eq!(s.ship.max_turn_rate_deg_per_min, Some(60.0));
+    assert_eq!(s.goal.position, Vec2::new(0.0, 12.0));
+    assert_eq!(s.goal.radius_nm, 0.3);
+    let p = &s.planner;
+    assert_eq!(
+        (
+            p.attraction,
+            p.repulsion,
+            p.detection_range_nm,
+            p.safety_distance_nm,
+            p.time_step_s
+        ),
+        (2.0, 3.5, 2.0, 0.5, 10.0)
+    );
+    assert_eq!(p.max_steps, 500);
+    assert_eq!(p.escape, EscapeStrategy::WallFollow);
+    assert!(p.follow_guide);
+    assert_eq!(p.repulsion_from, RepulsionFrom::Obstacle);
+    assert_eq!(p.circulation, 0.0);
+    assert_eq!(p.seed, 7);
+    assert_eq!(s.obstacles.len(), 2);
+    assert_eq!(
+        s.obstacles[0],
+        Obstacle::Circle(Circle {
+            center: Vec2::new(3.0, 4.0),
+            radius_nm: 0.25
+        })
+    );
+    let Obstacle::Polygon(poly) = &s.obstacles[1] else {
+        panic!("not a polygon")
+    };
+    assert_eq!(poly.vertices().len(), 3, "a closed ring is stored open");
+    assert_eq!(s.vessels.len(), 2);
+    assert_eq!(s.vessels[0].radius_nm, 0.1);
+    assert_eq!(s.vessels[1].radius_nm, 0.0, "vessel radius defaults to 0");
+}
+
+#[test]
+fn defaults_fill_optional_keys() {
+    let s = parse_scenario(GOOD, Format::Toml).unwrap();
+    assert_eq!(s.name, None);
+    assert_eq!(s.ship.max_turn_rate_deg_per_min, None);
+    assert_eq!(s.goal.radius_nm, DEFAULT_GOAL_RADIUS_NM);
+    assert_eq!(s.planner, PlannerConfig::default());
+    assert!(s.obstacles.is_empty() && s.vessels.is_empty());
+    let s = parse_scenario(&with("[planner]\n"), Format::Toml).unwrap();
+    assert_eq!(s.planner, PlannerConfig::default());
+}
+
+#[test]
+fn json_reads_the_same_scenario() {
+    let toml_s = parse_scenario(FULL, Format::Toml).unwrap();
+    let value: toml::Value = toml::from_str(FULL).unwrap();
+    let json = serde_json::to_string(&value).unwrap();
+    assert_eq!(parse_scenario(&json, Format::Json).unwrap(), toml_s);
+    // null is an absent key.
+    let s = parse_scenario(
+        r#"{"name": null, "ship": {"position": [0, 0], "course": 0, "speed": 10, "max_turn_rate": null},
+            "goal": {"position": [0, 12]}, "planner": null, "obstacles": null}"#,
+        Format::Json,
+    )
+    .unwrap();
+    assert_eq!(s.planner, PlannerConfig::default());
+}
+
+#[test]
+fn the_schema_and_the_raw_structs_agree() {
+    // Every key of the schema is accepted by the typed parse (FULL has them all)...
+    for (table, keys) in [
+        ("", TOP),
+        ("ship", SHIP),
+        ("goal", GOAL),
+        ("planner", PLANNER),
+        ("obstacles", OBSTACLE),
+        ("vessels", VESSEL),
+    ] {
+        for (k, _) in keys {
+            let in_full = match table {
+                "" => FULL.contains(&format!("\n{k} =")) || FULL.contains(&format!("[{k}]")),
+                _ => FULL.contains(&format!("\n{k} =")),
+            };
+            assert!(in_full, "FULL lacks {table}.{k}");
+        }
+    }
+    // ...and the walk finds nothing wrong with FULL, so a type error after it is the one
+    // reported.
+    let v: toml::Table = toml::from_str(FULL).unwrap();
+    assert!(schema::find_problem(&Node::from(v), Format::Toml).is_none());
+    let bad = format!("{FULL}[[vessels]]\nposition = [0, 1]\ncourse = 0\nspeed = \"slow\"\n");
+    assert_eq!(
+        toml_err(&bad),
+        r#"vessels[2].speed: expected a number, found a string "slow""#
+    );
+}
+
+#[test]
+fn text_that_is_not_a_scenario() {
+    assert_eq!(toml_err(""), "empty file");
+    assert_eq!(toml_err(" \n\t\n"), "empty file");
+    assert_eq!(json_err("\u{feff}  "), "empty file");
+    assert_eq!(toml_err("a = 1\0"), "not a text file (binary data)");
+    let e = parse_scenario_bytes(&[0x89, b'P', b'N', b'G', 0, 0, 0xff, 0xfe], Format::Toml)
+        .unwrap_err();
+    assert_eq!(e.to_string(), "not a text file (binary data)");
+    let e = parse_scenario_bytes(
+        b"name = \"caf\xe9 au lait, a long enough line of text\"\n",
+        Format::Toml,
+    )
+    .unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        "not UTF-8 text (invalid byte at line 1, column 12)"
+    );
+    // A UTF-8 byte-order mark is ignored.
+    let mut bom = b"\xEF\xBB\xBF".to_vec();
+    bom.extend_from_slice(GOOD.as_bytes());
+    assert!(parse_scenario_bytes(&bom, Format::Toml).is_ok());
+}
+
+#[test]
+fn syntax_errors_give_line_and_column_on_one_line() {
+    assert_eq!(
+        toml_err("[ship\n"),
+        "not valid TOML: line 1, column 6: unclosed table, expected `]`"
+    );
+    assert_eq!(
+        toml_err("a = 1\nb = \"x\n"),
+        "not valid TOML: line 2, column 7: invalid basic string, expected `\"`"
+    );
+    assert_eq!(
+        toml_err(&with("[ship]\n")),
+        "not valid TOML: line 7, column 2: duplicate key 'ship'"
+    );
+    assert_eq!(
+        toml_err(&replaced("speed = 10", "speed = 10\nspeed = 11")),
+        "not valid TOML: line 5, column 1: duplicate key 'speed'"
+    );
+    assert_eq!(
+        json_err("{"),
+        "not valid JSON: line 1, column 1: EOF while parsing an object"
+    );
+    assert_eq!(
+        json_err("{\"ship\": [1,]}"),
+        "not valid JSON: line 1, column 13: trailing comma"
+    );
+    assert_eq!(
+        json_err("name = 1"),
+        "not valid JSON: line 1, column 2: expected ident"
+    );
+}
+
+#[test]
+fn unknown_keys_suggest_the_nearest() {
+    assert_eq!(
+        toml_err("planer = 1\n"),
+        "unknown key 'planer' in the top level (did you mean 'planner'?)"
+    );
+    assert_eq!(
+        toml_err(&with("[planner]\ntime_stp = 3\n")),
+        "planner.time_stp: unknown key (did you mean 'time_step'?)"
+    );
+    assert_eq!(
+        toml_err(&with("[planner]\nfoo = 3\n")),
+        "planner.foo: unknown key (known keys: attraction, repulsion, detection_range, safety_distance, \
+         time_step, max_steps, escape, follow_guide, repulsion_from, circulation, seed)"
+    );
+    assert_eq!(
+        toml_err(&with(
+            "[[obstacles]]\nkind = \"circle\"\ncenter = [5, 5]\nradus = 1\n"
+        )),
+        "obstacles[0].radus: unknown key (did you mean 'radius'?)"
+    );
+    assert_eq!(
+        toml_err(&with("[[vessels]]\nposition = [5, 5]\nheading = 1\n")),
+        "vessels[0].heading: unknown key (known keys: position, course, speed, radius)"
+    );
+    assert_eq!(
+        toml_err("zzz = 1\n"),
+        "unknown key 'zzz' in the top level (known keys: name, ship, goal, planner, obstacles, vessels)"
+    );
+    assert_eq!(
+        toml_err(&replaced("speed = 10", "speed_kn = 10")),
+        "ship.speed_kn: unknown key (did you mean 'speed'?)"
+    );
+    assert_eq!(
+        toml_err(&with("[ship.extra]\n")),
+        "ship.extra: unknown key (known keys: position, course, speed, max_turn_rate)"
+    );
+    assert_eq!(
+        toml_err("\"a\\nb\" = 1\n"),
+        "unknown key 'a\\nb' in the top level (known keys: name, ship, goal, planner, obstacles, vessels)"
+    );
+    assert_eq!(
+        json_err(r#"{"ship": {"position": [0, 0], "course": 0, "speed": 1}, "gaol": {}}"#),
+        "unknown key 'gaol' in the top level (did you mean 'goal'?)"
+    );
+}
+
+#[test]
+fn wrong_types_name_the_field_and_the_value() {
+    assert_eq!(
+        toml_err("[ship]\nspeed = \"fast\"\n"),
+        r#"ship.speed: expected a number, found a string "fast""#
+    );
+    assert_eq!(
+        toml_err(&replaced("speed = 10", "speed = true")),
+        "ship.speed: expected a number, found a boolean true"
+    );
+    assert_eq!(
+        toml_err(&replaced("speed = 10", "speed = 1979-05-27")),
+        r#"ship.speed: expected a number, found a date-time "1979-05-27""#
+    );
+    assert_eq!(
+        toml_err("ship = 3\n"),
+        "ship: expected a table, found an integer 3"
+    );
+    assert_eq!(
+        toml_err("name = 3\n"),
+        "name: expected a string, found an integer 3"
+    );
+    assert_eq!(
+        toml_err(&format!("obstacles = 3\n{GOOD}")),
+        "obstacles: expected an array of tables, found an integer 3"
+    );
+    assert_eq!(
+        toml_err(&format!("obstacles = [1]\n{GOOD}")),
+        "obstacles[0]: expected a table, found an integer 1"
+    );
+    // A key after [goal] belongs to the goal table.
+    assert_eq!(
+        toml_err(&with("obstacles = 3\n")),
+        "goal.obstacles: unknown key (known keys: position, radius)"
+    );
+    assert_eq!(
+        toml_err(&replaced("position = [0, 0]", "position = [0, \"a\"]")),
+        r#"ship.position[1]: expected a number, found a string "a""#
+    );
+    assert_eq!(
+        toml_err(&replaced("position = [0, 0]", "position = \"0,0\"")),
+        r#"ship.position: expected [x, y] (an array of 2 numbers), found a string "0,0""#
+    );
+    assert_eq!(
+        toml_err(&with(
+            "[[obstacles]]\nkind = \"polygon\"\nvertices = [[0, 5], 3]\n"
+        )),
+        "obstacles[0].vertices[1]: expected [x, y] (an array of 2 numbers), found an integer 3"
+    );
+    assert_eq!(
+        toml_err(&with("[planner]\nmax_steps = 1.5\n")),
+        "planner.max_steps: expected a whole number >= 0, found a float 1.5"
+    );
+    assert_eq!(
+        toml_err(&with("[planner]\nmax_steps = 100.0\n")),
+        "planner.max_steps: expected a whole number >= 0, found a float 100.0"
+    );
+    assert_eq!(
+        toml_err(&with("[planner]\nfollow_guide = \"yes\"\n")),
+        r#"planner.follow_guide: expected true or false, found a string "yes""#
+    );
+    assert_eq!(
+        toml_err(&with("[planner]\nescape = 2\n")),
+        "planner.escape: expected a string, found an integer 2"
+    );
+    assert_eq!(
+        json_err("[]"),
+        "the top level: expected an object, found an array"
+    );
+    assert_eq!(
+        json_err(r#"{"ship": 1}"#),
+        "ship: expected an object, found an integer 1"
+    );
+    assert_eq!(
+        json_err(r#"{"obstacles": {}}"#),
+        "obstacles: expected an array of objects, found an object"
+    );
+    assert_eq!(
+        json_err(r#"{"ship": {"position": [0, null], "course": 0, "speed": 1}}"#),
+        "ship.position[1]: expected a number, found null"
+    );
+    let long = "x".repeat(500);
+    assert_eq!(
+        toml_err(&format!("[ship]\nspeed = \"{long}\"\n")),
+        format!(
+            "ship.speed: expected a number, found a string \"{}...\"",
+            "x".repeat(60)
+        )
+    );
+}
+
+#[test]
+fn missing_tables_and_keys() {
+    assert_eq!(toml_err("name = \"x\"\n"), "missing [ship] table");
+    assert_eq!(
+        toml_err("[goal]\nposition = [0, 1]\n"),
+        "missing [ship] table"
+    );
+    assert_eq!(
+        toml_err("[ship]\nposition = [0, 0]\ncourse = 0\nspeed = 10\n"),
+        "missing [goal] table"
+    );
+    assert_eq!(json_err("{}"), "missing \"ship\" object");
+    assert_eq!(
+        toml_err(&replaced("speed = 10\n", "")),
+        "ship.speed: required key is missing"
+    );
+    assert_eq!(
+        toml_err(&replaced("course = 0\n", "")),
+        "ship.course: required key is missing"
+    );
+    assert_eq!(
+        toml_err(&replaced("position = [0, 0]\n", "")),
+        "ship.position: required key is missing"
+    );
+    assert_eq!(
+        toml_err(&replaced("position = [0, 12]\n", "")),
+        "goal.position: required key is missing"
+    );
+    assert_eq!(
+        toml_err(&with("[[obstacles]]\ncenter = [5, 5]\n")),
+        "obstacles[0].kind: required key is missing"
+    );
+    assert_eq!(
+        toml_err(&with("[[obstacles]]\nkind = \"circle\"\ncenter = [5, 5]\n")),
+        "obstacles[0].radius: required key is missing"
+    );
+    assert_eq!(
+        toml_err(&with("[[obstacles]]\nkind = \"circle\"\nradius = 1\n")),
+        "obstacles[0].center: required key is missing"
+    );
+    assert_eq!(
+        toml_err(&with("[[obstacles]]\nkind = \"polygon\"\n")),
+        "obstacles[0].vertices: required key is missing"
+    );
+    assert_eq!(
+        toml_err(&with("[[vessels]]\nposition = [1, 1]\ncourse = 0\n")),
+        "vessels[0].speed: required key is missing"
+    );
+}
+
+#[test]
+fn positions_need_two_components() {
+    assert_eq!(
+        toml_err(&replaced("position = [0, 0]", "position = [0, 0, 1]")),
+        "ship.position: expected [x, y] (2 numbers), found 3 numbers"
+    );
+    assert_eq!(
+        toml_err(&replaced("position = [0, 12]", "position = [12]")),
+        "goal.position: expected [x, y] (2 numbers), found 1 number"
+    );
+    assert_eq!(
+        toml_err(&with(
+            "[[obstacles]]\nkind = \"circle\"\ncenter = []\nradius = 1\n"
+        )),
+        "obstacles[0].center: expected [x, y] (2 numbers), found 0 numbers"
+    );
+    assert_eq!(
+        toml_err(&with(
+            "[[obstacles]]\nkind = \"polygon\"\nvertices = [[4, 4], [5, 4, 0], [5, 5]]\n"
+        )),
+        "obstacles[0].vertices[1]: expected [x, y] (2 numbers), found 3 numbers"
+    );
+    assert_eq!(
+        toml_err(&with(
+            "[[vessels]]\nposition = [1, 2, 3]\ncourse = 0\nspeed = 1\n"
+        )),
+        "vessels[0].position: expected [x, y] (2 numbers), found 3 numbers"
+    );
+}
+
+#[test]
+fn names_must_be_known_choices() {
+    assert_eq!(
+        toml_err(&with("[planner]\nescape = \"wallfollow\"\n")),
+        r#"planner.escape = "wallfollow": unknown escape strategy (did you mean 'wall-follow'?); expected one of guide, wall-follow, random, none"#
+    );
+    assert_eq!(
+        toml_err(&with("[planner]\nrepulsion_from = \"edge\"\n")),
+        r#"planner.repulsion_from = "edge": unknown repulsion origin; expected one of safety-boundary, obstacle"#
+    );
+    assert_eq!(
+        toml_err(&with("[[obstacles]]\nkind = \"circel\"\n")),
+        r#"obstacles[0].kind = "circel": unknown obstacle kind (did you mean 'circle'?); expected one of circle, polygon"#
+    );
+    assert_eq!(
+        toml_err(&with(
+            "[[obstacles]]\nkind = \"circle\"\ncenter = [5, 5]\nradius = 1\nvertices = []\n"
+        )),
+        "obstacles[0].vertices: not a key of a circle obstacle (a circle has kind, center, radius)"
+    );
+    assert_eq!(
+        toml_err(&with(
+            "[[obstacles]]\nkind = \"polygon\"\nvertices = [[4, 4], [5, 4], [5, 5]]\nradius = 1\n"
+        )),
+        "obstacles[0].radius: not a key of a polygon obstacle (a polygon has kind, vertices)"
+    );
+}
+
+#[test]
+fn values_the_planner_cannot_use() {
+    assert_eq!(
+        toml_err(&replaced("speed = 10", "speed = -3")),
+        "ship.speed = -3: must be greater than 0"
+    );
+    assert_eq!(
+        toml_err(&replaced("speed = 10", "speed = 0")),
+        "ship.speed = 0: must be greater than 0"
+    );
+    assert_eq!(
+        toml_err(&replaced("speed = 10", "speed = nan")),
+        "ship.speed = NaN: must be a finite number"
+    );
+    assert_eq!(
+        toml_err(&replaced("speed = 10", "speed = inf")),
+        "ship.speed = inf: must be a finite number"
+    );
+    assert_eq!(
+        toml_err(&replaced("course = 0", "course = -inf")),
+        "ship.course = -inf: must be a finite number"
+    );
+    assert_eq!(
+        toml_err(&replaced("position = [0, 0]", "position = [nan, 0]")),
+        "ship.position = [NaN, 0]: must be finite numbers"
+    );
+    assert_eq!(
+        toml_err(&with("[planner]\ntime_step = 0\n")),
+        "planner.time_step = 0: must be greater than 0"
+    );
+    assert_eq!(
+        toml_err(&with("[planner]\ntime_step = -30\n")),
+        "planner.time_step = -30: must be greater than 0"
+    );
+    assert_eq!(
+        toml_err(&with("[planner]\nsafety_distance = -1\n")),
+        "planner.safety_distance = -1: must not be negative"
+    );
+    assert_eq!(
+        toml_err(&with("[planner]\ndetection_range = 1\n")),
+        "planner.detection_range = 1: must be greater than planner.safety_distance (1 Nm)"
+    );
+    assert_eq!(
+        toml_err(&with("[planner]\nmax_steps = 0\n")),
+        "planner.max_steps = 0: must be at least 1"
+    );
+    assert_eq!(
+        toml_err(&with("[planner]\nmax_steps = -1\n")),
+        "planner.max_steps = -1: must not be negative"
+    );
+    assert_eq!(
+        toml_err(&with("[planner]\nseed = -5\n")),
+        "planner.seed = -5: must not be negative"
+    );
+    assert_eq!(
+        toml_err(&replaced(
+            "position = [0, 12]\n",
+            "position = [0, 12]\nradius = 0\n"
+        )),
+        "goal.radius = 0: must be greater than 0"
+    );
+    assert_eq!(
+        toml_err(&with(
+            "[[obstacles]]\nkind = \"circle\"\ncenter = [5, 5]\nradius = -0.5\n"
+        )),
+        "obstacles[0].radius = -0.5: must not be negative"
+    );
+    assert_eq!(
+        toml_err(&with(
+            "[[obstacles]]\nkind = \"polygon\"\nvertices = [[4, 4], [5, 5]]\n"
+        )),
+        "obstacles[0].vertices = 2 distinct vertices: a polygon needs at least 3"
+    );
+    assert_eq!(
+        toml_err(&with(
+            "[[obstacles]]\nkind = \"polygon\"\nvertices = [[4, 4], [5, 5], [4, 4]]\n"
+        )),
+        "obstacles[0].vertices = 2 distinct vertices: a polygon needs at least 3"
+    );
+    assert_eq!(
+        toml_err(&with(
+            "[[obstacles]]\nkind = \"polygon\"\nvertices = [[5, 3], [15, 3], [15, 13], [10, -2], [5, 13]]\n"
+        )),
+        "obstacles[0].vertices = 5 vertices: self-intersecting: edge 0 crosses edge 3"
+    );
+    assert_eq!(
+        toml_err(&with(
+            "[[obstacles]]\nkind = \"circle\"\ncenter = [0, 0.5]\nradius = 1\n"
+        )),
+        "ship.position = [0, 0]: is inside obstacles[0]"
+    );
+    assert_eq!(
+        toml_err(&with(
+            "[[obstacles]]\nkind = \"circle\"\ncenter = [0.5, 12]\nradius = 0.2\n"
+        )),
+        "goal.position = [0, 12]: is 0.300 Nm from obstacles[0], closer than the safety distance (1 Nm)"
+    );
+    assert_eq!(
+        toml_err(&with(
+            "[[vessels]]\nposition = [1, 1]\ncourse = 0\nspeed = -1\n"
+        )),
+        "vessels[0].speed = -1: must not be negative"
+    );
+    assert_eq!(
+        json_err(
+            r#"{"ship": {"position": [0, 0], "course": 0, "speed": -3}, "goal": {"position": [0, 1]}}"#
+        ),
+        "ship.speed = -3: must be greater than 0"
+    );
+}
+
+#[test]
+fn read_scenario_names_the_file() {
+    let dir = tempfile::tempdir().unwrap();
+    let p = dir.path().join("x.toml");
+    std::fs::write(&p, replaced("speed = 10", "speed = -3")).unwrap();
+    let e = read_scenario(&p).unwrap_err();
+    assert_eq!(
+        e.to_string(),
+        format!("{}: ship.speed = -3: must be greater than 0", p.display())
+    );
+    assert_eq!(e.field(), Some("ship.speed"));
+    let missing = dir.path().join("missing.toml");
+    assert_eq!(
+        read_scenario(&missing).unwrap_err().to_string(),
+        format!(
+            "{}: cannot read: No such file or directory",
+            missing.display()
+        )
+    );
+    assert!(
+        read_scenario(dir.path())
+            .unwrap_err()
+            .to_string()
+            .starts_with(&format!("{}: cannot read: ", dir.path().display()))
+    );
+    let j = dir.path().join("x.JSON");
+    std::fs::write(&j, "{\"ship\": 1}").unwrap();
+    assert_eq!(
+        read_scenario(&j).unwrap_err().to_string(),
+        format!(
+            "{}: ship: expected an object, found an integer 1",
+            j.display()
+        )
+    );
+    let good = dir.path().join("good.toml");
+    std::fs::write(&good, GOOD).unwrap();
+    assert!(read_scenario(&good).is_ok());
+}
+
+#[test]
+fn no_input_panics_and_every_message_is_one_line() {
+    // A cheap fuzz: every prefix of a rich document, and byte flips in it.
+    let doc = FULL.as_bytes();
+    let mut seen = 0;
+    for cut in 0..doc.len() {
+        for fmt in [Format::Toml, Format::Json] {
+            if let Err(e) = parse_scenario_bytes(&doc[..cut], fmt) {
+                let m = e.to_string();
+                assert!(!m.contains('\n') && !m.is_empty(), "{m:?}");
+                seen += 1;
+            }
+        }
+    }
+    let mut state = 0x2545_f491_u32;
+    for _ in 0..3000 {
+        state ^= state << 13;
+        state ^= state >> 17;
+        state ^= state << 5;
+        let mut d = doc.to_vec();
+        let i = state as usize % d.len();
+        d[i] = (state >> 8) as u8;
+        if let Err(e) = parse_scenario_bytes(&d, Format::Toml) {
+            assert!(!e.to_string().contains('\n'), "{e}");
+        }
+        // The batched fast path never disagrees with the whole parse.
+        if let Ok(text) = std::str::from_utf8(&d) {
+            if let Some(b) = crate::batched::parse_toml(text) {
+                assert_eq!(Some(b), toml::from_str::<RawScenario>(text).ok(), "{text}");
+            }
+        }
+    }
+    assert!(seen > doc.len());
+}
+
+#[test]
+fn large_documents_parse_in_linear_time() {
+    use std::fmt::Write;
+    let n = 20_000;
+    let mut text = String::from(GOOD);
+    for i in 0..n {
+        let x = 10.0 + (i % 200) as f64;
+        let y = 10.0 + (i / 200) as f64;
+        write!(
+            text,
+            "[[obstacles]]\nkind = \"circle\"\ncenter = [{x}, {y}]\nradius = 0.1\n"
+        )
+        .unwrap();
+    }
+    let s = parse_scenario(&text, Format::Toml).unwrap();
+    assert_eq!(s.obstacles.len(), n);
+    assert!(
+        text.len() > crate::batched::MIN_BATCHED_BYTES,
+        "the batched path is not tested"
+    );
+    assert_eq!(
+        crate::batched::parse_toml(&text),
+        toml::from_str::<RawScenario>(&text).ok()
+    );
+    // The error path (a generic parse and a walk) is linear too, and finds the last entry.
+    let bad = text.replace("radius = 0.1\n", "radius = 0.1\nradius_x = 1\n");
+    let bad = bad.replacen("radius_x = 1\n", "", n - 1);
+    assert_eq!(
+        toml_err(&bad),
+        format!(
+            "obstacles[{}].radius_x: unknown key (did you mean 'radius'?)",
+            n - 1
+        )
+    );
+}
