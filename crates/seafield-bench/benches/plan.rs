@@ -32,8 +32,12 @@ fn long_route_stages(c: &mut Criterion) {
     let mut g = c.benchmark_group("long_route_3000_obstacles");
     g.sample_size(20);
     g.bench_function("plan", |b| b.iter(|| planner.plan()));
-    g.bench_function("index_and_plan", |b| b.iter(|| seafield::plan(black_box(&scenario)).expect("valid")));
-    g.bench_function("metrics", |b| b.iter(|| seafield::metrics::evaluate(&plan.points, &scenario.obstacles)));
+    g.bench_function("index_and_plan", |b| {
+        b.iter(|| seafield::plan(black_box(&scenario)).expect("valid"))
+    });
+    g.bench_function("metrics", |b| {
+        b.iter(|| seafield::metrics::evaluate(&plan.points, &scenario.obstacles))
+    });
     g.finish();
 }
 

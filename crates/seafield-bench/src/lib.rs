@@ -40,19 +40,37 @@ pub fn long_route(steps: usize, obstacles: usize, seed: u64) -> Scenario {
     let mut rng = Rng::new(seed);
     let mut obs = Vec::with_capacity(obstacles);
     while obs.len() < obstacles {
-        let c = Vec2::new((rng.next_f64() - 0.5) * 2.0 * length_nm, rng.next_f64() * length_nm);
+        let c = Vec2::new(
+            (rng.next_f64() - 0.5) * 2.0 * length_nm,
+            rng.next_f64() * length_nm,
+        );
         let r = 0.05 + 0.25 * rng.next_f64();
         if c.distance(start) < r + 2.0 || c.distance(goal) < r + 2.0 {
             continue;
         }
-        obs.push(Obstacle::Circle(Circle { center: c, radius_nm: r }));
+        obs.push(Obstacle::Circle(Circle {
+            center: c,
+            radius_nm: r,
+        }));
     }
     Scenario {
         name: Some(format!("{obstacles} circles, {steps} steps")),
-        ship: Ship { position: start, course_deg: 0.0, speed_kn, max_turn_rate_deg_per_min: None },
-        goal: Goal { position: goal, radius_nm: 0.2 },
+        ship: Ship {
+            position: start,
+            course_deg: 0.0,
+            speed_kn,
+            max_turn_rate_deg_per_min: None,
+        },
+        goal: Goal {
+            position: goal,
+            radius_nm: 0.2,
+        },
         obstacles: obs,
         vessels: vec![],
-        planner: PlannerConfig { time_step_s, max_steps: 4 * steps, ..PlannerConfig::default() },
+        planner: PlannerConfig {
+            time_step_s,
+            max_steps: 4 * steps,
+            ..PlannerConfig::default()
+        },
     }
 }

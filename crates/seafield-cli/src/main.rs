@@ -1,7 +1,10 @@
 //! `seafield`: plans a ship's safe trajectory with artificial potential fields.
 //!
-//! See `seafield --help` and `seafield plan --help`.
+//! See `seafield --help`, `seafield plan --help`, `seafield generate --help` and
+//! `seafield bench --help`.
 
+mod bench;
+mod generate;
 mod plot;
 
 use std::io::{self, Write};
@@ -48,8 +51,13 @@ Exit codes:
   70  internal error (a bug; please report it)
 Every failure prints one line on stderr starting with 'seafield: '.
 
-Example:
+'seafield generate' and 'seafield bench' have their own exit codes: see their --help.
+
+Examples:
   seafield plan examples/paper/situation-1.toml --output report.json --plot route.svg
+  seafield generate --random 100 --seed 1 --out scenarios
+  seafield bench scenarios --json bench.json
+  seafield bench --random 2000 --seed 1
 
 Run 'seafield plan --help' for the scenario file format.";
 
@@ -131,6 +139,10 @@ enum Command {
     /// Plan a safe route for a scenario and write its report (and optionally a plot and CSV)
     #[command(long_about = PLAN_LONG_ABOUT, after_help = PLAN_AFTER_HELP)]
     Plan(PlanArgs),
+    /// Write seeded random scenarios (five categories) with their ground truth
+    Generate(generate::GenerateArgs),
+    /// Plan many scenarios in parallel and check them: reached, safe, unreachable when so
+    Bench(bench::BenchArgs),
 }
 
 #[derive(Args, Debug)]
@@ -160,6 +172,8 @@ fn main() -> ExitCode {
     };
     let result = match cli.command {
         Command::Plan(args) => plan_command(&args),
+        Command::Generate(args) => generate::generate_command(&args),
+        Command::Bench(args) => bench::bench_command(&args),
     };
     match result {
         Ok(code) => ExitCode::from(code),
@@ -190,7 +204,7 @@ fn clap_exit(e: &clap::Error) -> ExitCode {
         }
         ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand | ErrorKind::MissingSubcommand => {
             say(
-                "missing command: try 'seafield plan SCENARIO --output REPORT.json', or 'seafield --help'",
+                "missing command: try 'seafield plan SCENARIO --output REPORT.json', 'seafield bench --random 100', or 'seafield --help'",
             );
             ExitCode::from(EXIT_INVALID)
         }
@@ -322,7 +336,10 @@ fn plan_command(args: &PlanArgs) -> Result<u8> {
         ));
     }
 
-    let plan = seafield::plan(&scenario).map_err(|e| anyhow!("{file}: {e}"))?;
+    let planner = seafield::Planner::new(&scenario).map_err(|e| anyhow!("{file}: {e}"))?;
+    let mut plan = planner.plan();
+    // The shortest safe path is the report's reference length.
+    planner.fill_guide(&mut plan);
     let metrics = metrics::evaluate(&plan.points, &scenario.obstacles);
     let report = Report::new(&scenario, &plan, &metrics);
     write_atomic(&args.output, |w| write_report(w, &report))?;

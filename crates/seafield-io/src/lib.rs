@@ -81,6 +81,7 @@ mod error;
 mod output;
 mod report;
 mod scenario;
+mod scenario_writer;
 mod schema;
 mod text;
 
@@ -89,3 +90,4 @@ pub use error::{ScenarioError, ScenarioErrorKind};
 pub use output::{OutputError, check_writable, write_atomic, write_file_atomic};
 pub use report::{EscapePoint, Report, ReportPoint, read_report, report_to_json, write_report};
 pub use scenario::{Format, parse_scenario, parse_scenario_bytes, read_scenario};
+pub use scenario_writer::{scenario_to_json, scenario_to_toml};

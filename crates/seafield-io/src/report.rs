@@ -36,7 +36,8 @@ pub struct Report {
     pub escape_points: Vec<EscapePoint>,
     /// Length of the global guide (shortest safe path), Nm, when one was computed.
     pub shortest_safe_length_nm: Option<f64>,
-    /// `path_length_nm / shortest_safe_length_nm`, when the guide has a positive length.
+    /// (`path_length_nm` + distance left to the goal) / `shortest_safe_length_nm`, for a
+    /// reached goal ([`seafield::metrics::length_ratio`]).
     pub length_ratio: Option<f64>,
     /// The safety distance the route had to keep, Nm.
     pub safety_distance_nm: f64,
@@ -99,9 +100,7 @@ impl Report {
                 })
                 .collect(),
             shortest_safe_length_nm: shortest,
-            length_ratio: shortest
-                .filter(|&s| s > 0.0)
-                .map(|s| metrics.path_length_nm / s),
+            length_ratio: seafield::metrics::length_ratio(plan, scenario.goal.position),
             safety_distance_nm: scenario.planner.safety_distance_nm,
             goal_radius_nm: scenario.goal.radius_nm,
             points: plan
@@ -203,7 +202,8 @@ mod tests {
         assert_eq!(v["min_clearance_nm"], 2.5);
         assert_eq!(v["min_clearance_obstacle"], 0);
         assert_eq!(v["shortest_safe_length_nm"], 2.0);
-        assert_eq!(v["length_ratio"], 0.5);
+        // Not reached: no length ratio.
+        assert_eq!(v["length_ratio"], serde_json::Value::Null);
         assert_eq!(v["escape_points"][0]["strategy"], "wall-follow");
         assert_eq!(
             v["points"][1],

@@ -93,13 +93,17 @@ impl FieldParams {
         if m == 0.0 {
             return Vec2::ZERO;
         }
-        let Some(n) = (p - nearest.point).normalized() else { return Vec2::ZERO };
+        let Some(n) = (p - nearest.point).normalized() else {
+            return Vec2::ZERO;
+        };
         if self.circulation == 0.0 {
             return n * m;
         }
         // Circulate only around what lies ahead: fading to 0 abeam keeps the force
         // continuous as the obstacle passes, where the side would otherwise flip.
-        let Some(ahead) = towards.normalized() else { return n * m };
+        let Some(ahead) = towards.normalized() else {
+            return n * m;
+        };
         let w = self.circulation * (-n.dot(ahead)).max(0.0);
         if w == 0.0 {
             return n * m;
@@ -171,7 +175,8 @@ impl<'a> Field<'a> {
         }
         let mut prims = self.scratch.borrow_mut();
         prims.clear();
-        self.index.primitives_near(p, self.params.detection_range_nm, &mut prims);
+        self.index
+            .primitives_near(p, self.params.detection_range_nm, &mut prims);
         prims.sort_by_key(|q| q.obstacle);
         for group in prims.chunk_by(|a, b| a.obstacle == b.obstacle) {
             let n = group
@@ -187,7 +192,8 @@ impl<'a> Field<'a> {
     /// Total potential at `p` (infinite inside an obstacle or its safety boundary).
     pub fn potential(&self, p: Vec2) -> f64 {
         let mut u = self.params.attractive_potential(p, self.goal);
-        let outside = self.for_each_near(p, |n| u += self.params.repulsive_potential(n.clearance_nm));
+        let outside =
+            self.for_each_near(p, |n| u += self.params.repulsive_potential(n.clearance_nm));
         if outside { u } else { f64::INFINITY }
     }
 
@@ -195,7 +201,8 @@ impl<'a> Field<'a> {
     pub fn force(&self, p: Vec2) -> Vec2 {
         let mut f = self.params.attraction(p, self.goal);
         let towards = f;
-        let outside = self.for_each_near(p, |n| f += self.params.repulsion_circulating(p, n, towards));
+        let outside =
+            self.for_each_near(p, |n| f += self.params.repulsion_circulating(p, n, towards));
         if outside { f } else { Vec2::ZERO }
     }
 }
@@ -205,7 +212,10 @@ mod tests {
     use super::*;
 
     fn paper() -> FieldParams {
-        FieldParams::new(&PlannerConfig { repulsion_from: RepulsionFrom::Obstacle, ..Default::default() })
+        FieldParams::new(&PlannerConfig {
+            repulsion_from: RepulsionFrom::Obstacle,
+            ..Default::default()
+        })
     }
 
     #[test]
@@ -226,7 +236,10 @@ mod tests {
         assert_eq!(f.repulsion_magnitude(1.5), 0.0);
         assert_eq!(f.repulsion_magnitude(7.0), 0.0);
         // Points from the obstacle to the ship.
-        let n = Nearest { clearance_nm: 1.0, point: Vec2::new(0.0, 0.0) };
+        let n = Nearest {
+            clearance_nm: 1.0,
+            point: Vec2::new(0.0, 0.0),
+        };
         let r = f.repulsion(Vec2::new(0.0, -1.0), n);
         assert!((r.x).abs() < 1e-12 && (r.y + 1.0).abs() < 1e-12, "{r:?}");
         assert_eq!(f.repulsive_potential(1.5), 0.0);
@@ -239,30 +252,51 @@ mod tests {
         for c in [0.3, 0.7, 1.2, 1.45] {
             let h = 1e-6;
             let grad = (f.repulsive_potential(c + h) - f.repulsive_potential(c - h)) / (2.0 * h);
-            assert!((f.repulsion_magnitude(c) + grad).abs() < 1e-4 * f.repulsion_magnitude(c).max(1.0), "{c}");
+            assert!(
+                (f.repulsion_magnitude(c) + grad).abs() < 1e-4 * f.repulsion_magnitude(c).max(1.0),
+                "{c}"
+            );
         }
     }
 
     #[test]
     fn circulation_turns_the_push_towards_the_goal_side() {
-        let f = FieldParams { circulation: 1.0, ..paper() };
+        let f = FieldParams {
+            circulation: 1.0,
+            ..paper()
+        };
         let p = Vec2::new(0.0, 0.0);
         // Obstacle dead ahead-right: north-east of the ship, goal north.
-        let n = Nearest { clearance_nm: 1.0, point: Vec2::new(1.0, 1.0) };
+        let n = Nearest {
+            clearance_nm: 1.0,
+            point: Vec2::new(1.0, 1.0),
+        };
         let r = f.repulsion_circulating(p, n, Vec2::new(0.0, 1.0));
         let plain = f.repulsion(p, n);
         let w = 0.5f64.sqrt();
         assert!((r.norm() - plain.norm() * (1.0 + w * w).sqrt()).abs() < 1e-9);
         assert!(r.x < 0.0 && r.y > plain.y, "{r:?} vs {plain:?}");
         // Astern (south-east), it is the plain push.
-        let astern = Nearest { clearance_nm: 1.0, point: Vec2::new(1.0, -1.0) };
-        assert_eq!(f.repulsion_circulating(p, astern, Vec2::new(0.0, 1.0)), f.repulsion(p, astern));
+        let astern = Nearest {
+            clearance_nm: 1.0,
+            point: Vec2::new(1.0, -1.0),
+        };
+        assert_eq!(
+            f.repulsion_circulating(p, astern, Vec2::new(0.0, 1.0)),
+            f.repulsion(p, astern)
+        );
         // Dead ahead: the ship is sent to port (west).
-        let ahead = Nearest { clearance_nm: 1.0, point: Vec2::new(0.0, 1.0) };
+        let ahead = Nearest {
+            clearance_nm: 1.0,
+            point: Vec2::new(0.0, 1.0),
+        };
         let r = f.repulsion_circulating(p, ahead, Vec2::new(0.0, 1.0));
         assert!(r.x < 0.0, "{r:?}");
         // Without circulation it is the paper's push.
-        let f0 = FieldParams { circulation: 0.0, ..paper() };
+        let f0 = FieldParams {
+            circulation: 0.0,
+            ..paper()
+        };
         assert_eq!(f0.repulsion_circulating(p, n, Vec2::new(0.0, 1.0)), plain);
     }
 

@@ -214,7 +214,7 @@ pub fn generate(category: Category, seed: u64) -> Generated {
         let Some(scenario) = realize(&mut rng, layout, &name) else {
             continue;
         };
-        if feasibility_by_grid(&scenario, generation_cell_nm(&scenario)) == Some(want) {
+        if verdict(&scenario, generation_cell_nm(&scenario), want) == Some(want) {
             return Generated {
                 category,
                 seed,
@@ -258,6 +258,12 @@ pub fn generation_cell_nm(scenario: &Scenario) -> f64 {
 /// module documentation for why both answers are proofs. Cost: one pass over the
 /// cells, plus each obstacle's neighbourhood; a few milliseconds at 0.1 Nm for a 40 Nm box.
 pub fn feasibility_by_grid(scenario: &Scenario, cell_nm: f64) -> Option<Feasibility> {
+    verdict(scenario, cell_nm, Feasibility::Feasible)
+}
+
+/// [`feasibility_by_grid`], trying the proof of `first` first. Both proofs are sound, so
+/// the order changes only the time taken (one flood fill instead of two when right).
+fn verdict(scenario: &Scenario, cell_nm: f64, first: Feasibility) -> Option<Feasibility> {
     if !(cell_nm > 0.0 && cell_nm.is_finite()) {
         return None;
     }
@@ -276,23 +282,22 @@ pub fn feasibility_by_grid(scenario: &Scenario, cell_nm: f64) -> Option<Feasibil
     }
     let grid = Grid::build(scenario, cell_nm)?;
     let (from, to) = (grid.cell_of(start), grid.cell_of(goal));
-    let conservative: Vec<bool> = grid
-        .clearance
-        .iter()
-        .map(|&c| c >= safety + 0.75 * cell_nm)
-        .collect();
-    if grid.reaches(&conservative, from, to, false) {
-        return Some(Feasibility::Feasible);
-    }
-    let optimistic: Vec<bool> = grid
-        .clearance
-        .iter()
-        .map(|&c| c >= safety - 0.75 * cell_nm)
-        .collect();
-    if !grid.reaches(&optimistic, from, to, true) {
-        return Some(Feasibility::Infeasible);
-    }
-    None
+    let feasible = || {
+        grid.search(safety + 0.75 * cell_nm, from, to, false)
+            .is_some()
+    };
+    let infeasible = || {
+        grid.search(safety - 0.75 * cell_nm, from, to, true)
+            .is_none()
+    };
+    let order = match first {
+        Feasibility::Feasible => [Feasibility::Feasible, Feasibility::Infeasible],
+        Feasibility::Infeasible => [Feasibility::Infeasible, Feasibility::Feasible],
+    };
+    order.into_iter().find(|f| match f {
+        Feasibility::Feasible => feasible(),
+        Feasibility::Infeasible => infeasible(),
+    })
 }
 
 // ---------------------------------------------------------------------------------------
@@ -452,54 +457,77 @@ impl Grid {
         }
     }
 
-    /// Flood fill over `free` cells from `from`: does it reach `to`? 4-connected, or
-    /// 8-connected with `diagonal`.
-    fn reaches(&self, free: &[bool], from: usize, to: usize, diagonal: bool) -> bool {
-        self.search(free, from, to, diagonal).is_some()
-    }
-
-    /// Breadth-first search over `free` cells: the chain of cells from `from` to `to`.
-    fn search(&self, free: &[bool], from: usize, to: usize, diagonal: bool) -> Option<Vec<usize>> {
-        const STEPS: [(isize, isize); 8] = [
-            (1, 0),
-            (-1, 0),
-            (0, 1),
-            (0, -1),
-            (1, 1),
-            (1, -1),
-            (-1, 1),
-            (-1, -1),
-        ];
+    /// Depth-first search from cell `from` to cell `to` over the cells whose clearance
+    /// is at least `free`, 4-connected, or 8-connected with `diagonal`: the chain of cells.
+    fn search(&self, free: f64, from: usize, to: usize, diagonal: bool) -> Option<Vec<usize>> {
         const UNSEEN: u32 = u32::MAX;
-        if !free[from] || !free[to] {
+        let c = &self.clearance;
+        if c[from] < free || c[to] < free {
             return None;
         }
-        let steps = if diagonal { &STEPS[..] } else { &STEPS[..4] };
+        let nx = self.nx;
+        let (ti, tj) = (to % nx, to / nx);
         // The cell each cell was reached from (MAX_GRID_CELLS < u32::MAX).
-        let mut parent = vec![UNSEEN; free.len()];
-        let mut queue = std::collections::VecDeque::from([from]);
+        let mut parent = vec![UNSEEN; c.len()];
+        let mut stack = vec![from];
         parent[from] = from as u32;
-        while let Some(k) = queue.pop_front() {
+        let mut next = [0usize; 8];
+        while let Some(k) = stack.pop() {
             if k == to {
                 let mut chain = vec![to];
-                let mut c = to;
-                while c != from {
-                    c = parent[c] as usize;
-                    chain.push(c);
+                let mut at = to;
+                while at != from {
+                    at = parent[at] as usize;
+                    chain.push(at);
                 }
                 chain.reverse();
                 return Some(chain);
             }
-            let (i, j) = ((k % self.nx) as isize, (k / self.nx) as isize);
-            for &(di, dj) in steps {
-                let (ni, nj) = (i + di, j + dj);
-                if ni < 0 || nj < 0 || ni >= self.nx as isize || nj >= self.ny as isize {
-                    continue;
+            let (i, j) = (k % nx, k / nx);
+            let (w, e, s, n) = (i > 0, i + 1 < nx, j > 0, j + 1 < self.ny);
+            let mut m = 0;
+            // The neighbour index is only computed when it exists.
+            macro_rules! push {
+                ($ok:expr, $q:expr) => {
+                    if $ok {
+                        next[m] = $q;
+                        m += 1;
+                    }
+                };
+            }
+            if diagonal {
+                push!(s && w, k - nx - 1);
+                push!(s && e, k - nx + 1);
+                push!(n && w, k + nx - 1);
+                push!(n && e, k + nx + 1);
+            }
+            // The step towards the goal is pushed last, so it is taken first: in open
+            // water the search walks straight there.
+            let (east_away, north_away) = (ti < i, tj < j);
+            let y_major = ti.abs_diff(i) < tj.abs_diff(j);
+            for step in 0..4 {
+                let (along_x, away) = match (y_major, step) {
+                    (true, 0) | (false, 1) => (true, true),
+                    (true, 1) | (false, 0) => (false, true),
+                    (true, 2) | (false, 3) => (true, false),
+                    _ => (false, false),
+                };
+                if along_x {
+                    if away == east_away {
+                        push!(e, k + 1);
+                    } else {
+                        push!(w, k - 1);
+                    }
+                } else if away == north_away {
+                    push!(n, k + nx);
+                } else {
+                    push!(s, k - nx);
                 }
-                let n = nj as usize * self.nx + ni as usize;
-                if free[n] && parent[n] == UNSEEN {
-                    parent[n] = k as u32;
-                    queue.push_back(n);
+            }
+            for &q in &next[..m] {
+                if parent[q] == UNSEEN && c[q] >= free {
+                    parent[q] = k as u32;
+                    stack.push(q);
                 }
             }
         }
@@ -811,7 +839,7 @@ fn island(rng: &mut Rng, edge: [Vec2; 3], reach: f64) -> Obstacle {
 }
 
 /// Two islands in the channel's own frame (x along it, centred on the origin): a passage
-/// `width` wide and `h` long, kinked at (`kink_x`, `kink_y`), coasts `reach` long.
+/// `width` wide and `h` long, its centre line kinked at `kink`, coasts `reach` long.
 fn channel_islands(
     rng: &mut Rng,
     width: f64,
@@ -1170,13 +1198,8 @@ mod tests {
                 let cell = generation_cell_nm(&s);
                 let grid = Grid::build(&s, cell).unwrap();
                 let safety = s.planner.safety_distance_nm;
-                let free: Vec<bool> = grid
-                    .clearance
-                    .iter()
-                    .map(|&c| c >= safety + 0.75 * cell)
-                    .collect();
                 let (from, to) = (grid.cell_of(s.ship.position), grid.cell_of(s.goal.position));
-                let Some(chain) = grid.search(&free, from, to, false) else {
+                let Some(chain) = grid.search(safety + 0.75 * cell, from, to, false) else {
                     assert_eq!(category, Category::Enclosed);
                     continue;
                 };
@@ -1199,7 +1222,7 @@ mod tests {
     }
 
     #[test]
-    fn a_point_obstacle_free_scenario_is_feasible() {
+    fn an_empty_scenario_is_feasible() {
         let mut rng = Rng::new(3);
         let s = realize(
             &mut rng,
@@ -1213,95 +1236,5 @@ mod tests {
         assert_eq!(feasibility_by_grid(&s, 0.1), Some(Feasibility::Feasible));
         assert_eq!(feasibility_by_grid(&s, 0.0), None);
         assert_eq!(feasibility_by_grid(&s, f64::NAN), None);
-    }
-}
-
-#[cfg(test)]
-mod scratch_stats {
-    use super::*;
-    #[test]
-    #[ignore]
-    fn stats() {
-        let n = 1000u64;
-        for category in Category::ALL {
-            let mut hist = std::collections::BTreeMap::new();
-            let (
-                mut invalid,
-                mut nones,
-                mut wrong,
-                mut fine_none,
-                mut fine_wrong,
-                mut coarse_none,
-                mut coarse_wrong,
-            ) = (0, 0, 0, 0, 0, 0, 0);
-            let mut obst = 0usize;
-            let mut cells = 0.0f64;
-            let t0 = std::time::Instant::now();
-            for seed in 0..n {
-                let want = category.feasibility();
-                let mut used = ATTEMPTS;
-                for attempt in 0..ATTEMPTS {
-                    let mut rng = Rng::new(mix(&[seed, category.index(), attempt]));
-                    let Some(layout) = draw(category, &mut rng) else {
-                        invalid += 1;
-                        continue;
-                    };
-                    let Some(scenario) = realize(&mut rng, layout, "x") else {
-                        invalid += 1;
-                        continue;
-                    };
-                    let f = feasibility_by_grid(&scenario, generation_cell_nm(&scenario));
-                    if f == Some(want) {
-                        used = attempt;
-                        break;
-                    }
-                    if f.is_none() { nones += 1 } else { wrong += 1 }
-                }
-                *hist.entry(used).or_insert(0) += 1;
-            }
-            let gen_time = t0.elapsed() / n as u32;
-            for seed in 0..n {
-                let g = generate(category, seed);
-                obst += g.scenario.obstacles.len();
-                cells = cells.max(generation_cell_nm(&g.scenario));
-                if seed % 5 == 0 {
-                    match feasibility_by_grid(&g.scenario, 0.05) {
-                        None => fine_none += 1,
-                        Some(f) if f != g.feasibility => fine_wrong += 1,
-                        _ => {}
-                    }
-                    match feasibility_by_grid(&g.scenario, 0.3) {
-                        None => coarse_none += 1,
-                        Some(f) if f != g.feasibility => coarse_wrong += 1,
-                        _ => {}
-                    }
-                }
-            }
-            println!(
-                "{category}: {gen_time:?}/scenario; attempts {hist:?}; invalid {invalid} none {nones} wrong {wrong}; fine none {fine_none} wrong {fine_wrong}; coarse(0.3) none {coarse_none} wrong {coarse_wrong}; mean obstacles {:.1}, max cell {cells:.3}",
-                obst as f64 / n as f64
-            );
-        }
-    }
-}
-#[cfg(test)]
-mod scratch_wrong {
-    use super::*;
-    #[test]
-    #[ignore]
-    fn wrong() {
-        for seed in 0..1000u64 {
-            for attempt in 0..3 {
-                let mut rng = Rng::new(mix(&[seed, Category::Channel.index(), attempt]));
-                let Some(layout) = draw(Category::Channel, &mut rng) else { continue };
-                let Some(mut s) = realize(&mut rng, layout, "x") else { continue };
-                let f = feasibility_by_grid(&s, generation_cell_nm(&s));
-                if f == Some(Feasibility::Infeasible) {
-                    let polys = s.obstacles.iter().filter(|o| matches!(o, Obstacle::Polygon(_))).count();
-                    s.obstacles.retain(|o| matches!(o, Obstacle::Polygon(_)));
-                    println!("seed {seed} attempt {attempt}: polys {polys}, without circles {:?} / fine {:?}", feasibility_by_grid(&s, generation_cell_nm(&s)), feasibility_by_grid(&s, 0.03));
-                }
-            }
-        }
     }
 }

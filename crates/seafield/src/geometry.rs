@@ -34,9 +34,10 @@ impl Vec2 {
     pub fn norm_2(self) -> f64 {
         self.dot(self)
     }
-    /// Length.
+    /// Length. (A plain square root: `hypot`'s overflow care costs several times more,
+    /// and validated scenarios keep coordinates far from overflow.)
     pub fn norm(self) -> f64 {
-        self.x.hypot(self.y)
+        self.norm_2().sqrt()
     }
     /// Distance to another point.
     pub fn distance(self, o: Vec2) -> f64 {
@@ -166,13 +167,33 @@ mod tests {
     #[test]
     fn crossing_and_parallel_segments() {
         let o = Vec2::ZERO;
-        assert!(segments_intersect(o, Vec2::new(2.0, 2.0), Vec2::new(0.0, 2.0), Vec2::new(2.0, 0.0)));
-        assert!(!segments_intersect(o, Vec2::new(1.0, 0.0), Vec2::new(0.0, 1.0), Vec2::new(1.0, 1.0)));
+        assert!(segments_intersect(
+            o,
+            Vec2::new(2.0, 2.0),
+            Vec2::new(0.0, 2.0),
+            Vec2::new(2.0, 0.0)
+        ));
+        assert!(!segments_intersect(
+            o,
+            Vec2::new(1.0, 0.0),
+            Vec2::new(0.0, 1.0),
+            Vec2::new(1.0, 1.0)
+        ));
         assert_eq!(
-            segment_segment_distance(o, Vec2::new(1.0, 0.0), Vec2::new(0.0, 1.0), Vec2::new(1.0, 1.0)),
+            segment_segment_distance(
+                o,
+                Vec2::new(1.0, 0.0),
+                Vec2::new(0.0, 1.0),
+                Vec2::new(1.0, 1.0)
+            ),
             1.0
         );
         // Collinear and touching.
-        assert!(segments_intersect(o, Vec2::new(1.0, 0.0), Vec2::new(1.0, 0.0), Vec2::new(2.0, 0.0)));
+        assert!(segments_intersect(
+            o,
+            Vec2::new(1.0, 0.0),
+            Vec2::new(1.0, 0.0),
+            Vec2::new(2.0, 0.0)
+        ));
     }
 }

@@ -16,27 +16,48 @@
 //!    [`GuidePath::Unreachable`]. Otherwise a path exists (nerve theorem), so the search
 //!    below never has to exhaust a large graph to prove that none does.
 //! 3. **Visibility graph.** Circles of radius `r + c` are replaced by circumscribed regular
-//!    polygons. Polygon obstacles get circumscribed arcs at their convex vertices. Both use
-//!    a small margin (`c·1.001 + 1e-6` Nm), so the graph's outline lies outside the true
-//!    inflated obstacles. The nodes are the outline's convex vertices, plus start and goal.
-//!    A vertex that lies within the clearance of another obstacle is not a node. Every edge
-//!    is tangent at both ends (the *tangent rule*). Each node state remembers which side of
-//!    the path its obstacle is on, so a state only looks for neighbours inside the narrow
-//!    wedge of directions that keep wrapping the same way. That wedge is queried in an
-//!    R-tree of vertex groups. Candidate vertices of a circle are found from the analytic
-//!    tangent angle, so each costs `O(1)`.
-//! 4. **Search.** A* from the `pathfinding` crate, with a Euclidean heuristic and integer
-//!    micro-Nm costs. Edges are evaluated *lazily*: an edge first enters the queue as an
-//!    unverified state. Only when it is popped (that is, when it could be on a shortest
-//!    path) is it checked exactly: the segment's clearance against the real obstacles,
-//!    through an R-tree, must be at least `c`. So every returned segment is exactly safe.
-//!    The margins only affect which edges are tried.
-//! 5. **Smoothing.** A waypoint is dropped when the segment joining its neighbours is
+//!    polygons: 24 to 128 sides by size, so that a vertex lies at most about 1 % of the
+//!    clearance outside the inflated circle. Polygon obstacles get circumscribed arcs at
+//!    their convex vertices (concave vertices are not corners of the inflated outline).
+//!    Both use a small margin (`c·1.001 + 1e-6` Nm), so the graph's outline lies outside
+//!    the true inflated obstacles. The nodes are the outline's convex vertices, plus start
+//!    and goal. A vertex that lies within the clearance of another obstacle is swallowed:
+//!    it is not a node (checked lazily, once, through an R-tree).
+//! 4. **Tangent rule and culling.** Every edge is tangent at both ends. A node state also
+//!    remembers which side of the path its obstacle is on (left or right), so it only looks
+//!    for neighbours inside the narrow wedge of directions that keep wrapping the same way:
+//!    one exterior angle, about 15°. The wedge is queried in an R-tree of vertex groups,
+//!    nearest distance band first. The candidate vertices of a circle are found from the
+//!    analytic tangent angle, in `O(1)`. Nearer obstacles shadow the wedge: their true
+//!    inflated discs, slightly shrunk, are binned by angle. A candidate farther than the
+//!    disc in its bin is surely blocked and is never queued, and the farther bands are not
+//!    queried once the whole wedge is shadowed.
+//! 5. **Search.** A* from the `pathfinding` crate, with a Euclidean heuristic and integer
+//!    micro-Nm costs (costs rounded up, heuristic down, so it stays consistent). Edges are
+//!    evaluated *lazily*: an edge first enters the queue as an unverified state. Only when
+//!    it is popped (that is, when it could be on a shortest path) is it checked exactly:
+//!    the segment's clearance against the real obstacles, through an R-tree of circles and
+//!    polygon edges, must be at least `c`. So every returned segment is exactly safe. The
+//!    margins only affect which edges are tried.
+//! 6. **Smoothing.** A waypoint is dropped when the segment joining its neighbours is
 //!    exactly safe. This only shortens the path.
 //!
 //! If step 2 finds the goal reachable but the search fails, the passage is narrower than
-//! the approximation tolerance. The graph is then rebuilt with 4× more vertices and a 10×
-//! smaller margin, up to twice.
+//! the approximation tolerance (about 2 % of `c` over `2c`). The graph is then rebuilt
+//! with 4× more vertices and a 10× smaller margin, up to twice.
+//!
+//! A start or goal that keeps the clearance but lies inside a circumscribed outline (the
+//! ship re-planning from the safety boundary) is handled: its tangent tests are widened by
+//! the angle that the outline's excess subtends, and the exact check decides.
+//!
+//! # Complexity
+//! For `n` obstacle primitives (circles and polygon edges) and `V` ≈ 28·n graph vertices:
+//! building is `O(n log n)`, and the separation test is `O(n log n + p)` for `p`
+//! overlapping pairs. The search expands `E` states, those with `g + h` below the shortest
+//! length. Each expansion costs an R-tree wedge query plus `O(1)` per group in the wedge,
+//! and each popped edge costs one exact R-tree segment query. `E` is a few states per
+//! obstacle near the ellipse with the start and goal as foci. An unreachable goal costs no
+//! search at all.
 //!
 //! # Units
 //! Nm in the local plane (x east, y north).
@@ -75,7 +96,8 @@ impl GuidePath {
     }
     /// Length of the polyline in Nm, or `None` when unreachable.
     pub fn length_nm(&self) -> Option<f64> {
-        self.points().map(|p| p.windows(2).map(|w| w[0].distance(w[1])).sum())
+        self.points()
+            .map(|p| p.windows(2).map(|w| w[0].distance(w[1])).sum())
     }
     /// True for [`GuidePath::Path`].
     pub fn is_path(&self) -> bool {
@@ -88,10 +110,18 @@ impl GuidePath {
 /// A one-shot wrapper around [`Guide`]. When the straight segment is safe it is returned
 /// without building anything. To query the same obstacles several times (for example to
 /// re-plan from the ship's current position), build a [`Guide`] once instead.
-pub fn shortest_safe_path(obstacles: &[Obstacle], start: Vec2, goal: Vec2, clearance_nm: f64) -> GuidePath {
+pub fn shortest_safe_path(
+    obstacles: &[Obstacle],
+    start: Vec2,
+    goal: Vec2,
+    clearance_nm: f64,
+) -> GuidePath {
     if clearance_nm.is_finite() && clearance_nm >= 0.0 && start.is_finite() && goal.is_finite() {
         let check = check_clearance(clearance_nm);
-        if obstacles.iter().all(|o| o.segment_clearance_nm(start, goal) >= check) {
+        if obstacles
+            .iter()
+            .all(|o| o.segment_clearance_nm(start, goal) >= check)
+        {
             return GuidePath::Path(vec![start, goal]);
         }
     }
@@ -174,7 +204,9 @@ impl Guide {
     pub fn new(obstacles: &[Obstacle], clearance_nm: f64) -> Guide {
         let mut invalid = None;
         if !(clearance_nm.is_finite() && clearance_nm >= 0.0) {
-            invalid = Some(format!("the clearance {clearance_nm} Nm is not a finite number >= 0"));
+            invalid = Some(format!(
+                "the clearance {clearance_nm} Nm is not a finite number >= 0"
+            ));
         }
         let mut circles = Vec::new();
         let mut rings = Vec::new();
@@ -192,12 +224,22 @@ impl Guide {
                 invalid.get_or_insert_with(|| format!("obstacles[{i}] has non-finite coordinates"));
                 continue;
             }
-            scale = scale.max(lo.x.abs()).max(lo.y.abs()).max(hi.x.abs()).max(hi.y.abs());
+            scale = scale
+                .max(lo.x.abs())
+                .max(lo.y.abs())
+                .max(hi.x.abs())
+                .max(hi.y.abs());
             match o {
                 Obstacle::Circle(c) => {
                     let r = c.radius_nm.max(0.0);
                     circles.push((c.center, r));
-                    primitives.push(Primitive { obstacle: i, shape: Shape::Circle { center: c.center, radius_nm: r } });
+                    primitives.push(Primitive {
+                        obstacle: i,
+                        shape: Shape::Circle {
+                            center: c.center,
+                            radius_nm: r,
+                        },
+                    });
                 }
                 Obstacle::Polygon(p) => {
                     let mut ring: Vec<Vec2> = Vec::with_capacity(p.vertices().len());
@@ -209,14 +251,19 @@ impl Guide {
                     while ring.len() > 1 && ring.first() == ring.last() {
                         ring.pop();
                     }
-                    primitives.extend(p.edges().map(|(a, b)| Primitive { obstacle: i, shape: Shape::Edge { a, b } }));
+                    primitives.extend(p.edges().map(|(a, b)| Primitive {
+                        obstacle: i,
+                        shape: Shape::Edge { a, b },
+                    }));
                     boxes.push(BoxEntry {
                         envelope: AABB::from_corners([lo.x, lo.y], [hi.x, hi.y]),
                         id: polygons.len() as u32,
                     });
                     polygons.push(p.clone());
-                    if ring.len() >= 3 {
-                        rings.push(ring);
+                    match ring.len() {
+                        0 => {}
+                        1 => circles.push((ring[0], 0.0)), // a point: nodes around it
+                        _ => rings.push(ring),
                     }
                 }
             }
@@ -259,7 +306,10 @@ impl Guide {
         }
         for (name, p) in [("start", start), ("goal", goal)] {
             if !p.is_finite() {
-                return (unreachable(format!("the {name} [{}, {}] is not finite", p.x, p.y)), stats);
+                return (
+                    unreachable(format!("the {name} [{}, {}] is not finite", p.x, p.y)),
+                    stats,
+                );
             }
             let cl = self.clearance_at(p);
             if cl < self.check {
@@ -280,8 +330,8 @@ impl Guide {
             stats.separated = true;
             return (
                 unreachable(format!(
-                    "the goal is enclosed: the obstacles inflated by the clearance ({} Nm) form a closed barrier \
-                     between start and goal, and every gap in it is narrower than {} Nm",
+                    "start and goal are separated: the obstacles inflated by the clearance ({} Nm) form a closed \
+                     barrier around one of them, and every gap in it is narrower than {} Nm",
                     self.clearance,
                     2.0 * self.clearance
                 )),
@@ -313,7 +363,9 @@ impl Guide {
         if self.inside_polygon(p) {
             return 0.0;
         }
-        self.primitive_tree.nearest_neighbor(&[p.x, p.y]).map_or(f64::INFINITY, |q| q.nearest(p).clearance_nm)
+        self.primitive_tree
+            .nearest_neighbor(&[p.x, p.y])
+            .map_or(f64::INFINITY, |q| q.nearest(p).clearance_nm)
     }
 
     fn inside_polygon(&self, p: Vec2) -> bool {
@@ -324,7 +376,10 @@ impl Guide {
 
     /// True when no obstacle is within `distance` of point `p` (nor contains it).
     fn point_clear(&self, p: Vec2, distance: f64) -> bool {
-        self.primitive_tree.locate_within_distance([p.x, p.y], distance * distance).next().is_none()
+        self.primitive_tree
+            .locate_within_distance([p.x, p.y], distance * distance)
+            .next()
+            .is_none()
             && !self.inside_polygon(p)
     }
 
@@ -332,12 +387,21 @@ impl Guide {
     /// every obstacle. The ends are assumed outside polygons (start, goal and graph nodes
     /// are), so polygon edges are enough.
     fn segment_clear(&self, a: Vec2, b: Vec2) -> bool {
-        let sel = SegmentNear { a, b, clearance: self.check, slack: 1e-9 * self.scale };
-        self.primitive_tree.locate_with_selection_function(sel).next().is_none()
+        let sel = SegmentNear {
+            a,
+            b,
+            clearance: self.check,
+            slack: 1e-9 * self.scale,
+        };
+        self.primitive_tree
+            .locate_with_selection_function(sel)
+            .next()
+            .is_none()
     }
 
     fn topology(&self) -> &Topology {
-        self.topology.get_or_init(|| Topology::new(&self.primitives, self.check))
+        self.topology
+            .get_or_init(|| Topology::new(&self.primitives, self.check))
     }
 
     /// Drops every waypoint whose neighbours see each other safely.
@@ -361,9 +425,20 @@ impl Guide {
     }
 
     /// A* over the visibility graph of `level`; the waypoints, or `None` when it exhausts.
-    fn search(&self, level: &Level, start: Vec2, goal: Vec2, stats: &mut GuideStats) -> Option<Vec<Vec2>> {
+    fn search(
+        &self,
+        level: &Level,
+        start: Vec2,
+        goal: Vec2,
+        stats: &mut GuideStats,
+    ) -> Option<Vec<Vec2>> {
         let depth = |p: Vec2| 2.0 * (self.check + level.max_excess - self.clearance_at(p)).max(0.0);
-        let scale = self.scale.max(start.x.abs()).max(start.y.abs()).max(goal.x.abs()).max(goal.y.abs());
+        let scale = self
+            .scale
+            .max(start.x.abs())
+            .max(start.y.abs())
+            .max(goal.x.abs())
+            .max(goal.y.abs());
         let ctx = Search {
             guide: self,
             level,
@@ -437,7 +512,12 @@ impl SegmentNear {
     fn near_box(&self, env: &AABB<[f64; 2]>) -> bool {
         let grow = self.clearance + self.slack;
         let (lo, hi) = (env.lower(), env.upper());
-        segment_hits_box(self.a, self.b, Vec2::new(lo[0] - grow, lo[1] - grow), Vec2::new(hi[0] + grow, hi[1] + grow))
+        segment_hits_box(
+            self.a,
+            self.b,
+            Vec2::new(lo[0] - grow, lo[1] - grow),
+            Vec2::new(hi[0] + grow, hi[1] + grow),
+        )
     }
 }
 
@@ -520,7 +600,15 @@ struct WedgeNear {
 impl WedgeNear {
     /// Squared distances from the apex to the nearest and farthest points of a box.
     fn box_distances(&self, l: Vec2, h: Vec2) -> (f64, f64) {
-        let near = |lo: f64, hi: f64| if lo > 0.0 { lo } else if hi < 0.0 { -hi } else { 0.0 };
+        let near = |lo: f64, hi: f64| {
+            if lo > 0.0 {
+                lo
+            } else if hi < 0.0 {
+                -hi
+            } else {
+                0.0
+            }
+        };
         let far = |lo: f64, hi: f64| lo.abs().max(hi.abs());
         let (nx, ny) = (near(l.x, h.x), near(l.y, h.y));
         let (fx, fy) = (far(l.x, h.x), far(l.y, h.y));
@@ -529,11 +617,24 @@ impl WedgeNear {
 
     fn hits(&self, env: &AABB<[f64; 2]>, leaf: bool) -> bool {
         let (l, h) = (env.lower(), env.upper());
-        let (bl, bh) = (Vec2::new(l[0], l[1]) - self.apex, Vec2::new(h[0], h[1]) - self.apex);
+        let (bl, bh) = (
+            Vec2::new(l[0], l[1]) - self.apex,
+            Vec2::new(h[0], h[1]) - self.apex,
+        );
         let (near2, far2) = self.box_distances(bl, bh);
         let r_max2 = self.r_max * self.r_max;
-        let r_min2 = if self.r_min > 0.0 { self.r_min * self.r_min } else { -1.0 };
-        if near2 > r_max2 || (if leaf { near2 <= r_min2 } else { far2 <= r_min2 }) {
+        let r_min2 = if self.r_min > 0.0 {
+            self.r_min * self.r_min
+        } else {
+            -1.0
+        };
+        if near2 > r_max2
+            || (if leaf {
+                near2 <= r_min2
+            } else {
+                far2 <= r_min2
+            })
+        {
             return false;
         }
         let corners = [bl, Vec2::new(bh.x, bl.y), bh, Vec2::new(bl.x, bh.y)];
@@ -551,8 +652,16 @@ impl WedgeNear {
         }
         // The wedge's extent along the axes.
         let axis = |bmin: f64, bmax: f64, a: f64, b: f64| {
-            let low = if a < 0.0 || b < 0.0 { f64::NEG_INFINITY } else { 0.0 };
-            let high = if a > 0.0 || b > 0.0 { f64::INFINITY } else { 0.0 };
+            let low = if a < 0.0 || b < 0.0 {
+                f64::NEG_INFINITY
+            } else {
+                0.0
+            };
+            let high = if a > 0.0 || b > 0.0 {
+                f64::INFINITY
+            } else {
+                0.0
+            };
             bmax >= low - slack && bmin <= high + slack
         };
         axis(bl.x, bh.x, self.lo.x, self.hi.x) && axis(bl.y, bh.y, self.lo.y, self.hi.y)
@@ -607,7 +716,11 @@ fn in_wedge_widened(u: Vec2, lo: Vec2, hi: Vec2, len: f64, theta: f64, eps: f64)
 /// How much wider the tangent tests are for a start or goal that the approximation may
 /// swallow: `depth` bounds how far inside an approximated outline the point can be.
 fn widening(len: f64, depth: f64) -> f64 {
-    if depth <= 0.0 { 0.0 } else { (depth / len.max(1e-300)).min(1.0).asin() }
+    if depth <= 0.0 {
+        0.0
+    } else {
+        (depth / len.max(1e-300)).min(1.0).asin()
+    }
 }
 
 /// Length without `hypot` (which is slow); the magnitudes here never overflow.
@@ -675,6 +788,9 @@ impl Level {
         let mut groups = Vec::new();
         let mut nodes = Vec::new();
         let mut max_excess: f64 = 0.0;
+        // Unit vectors of the regular n-gons, shared by the circles with the same n.
+        let mut tables: std::collections::HashMap<usize, Vec<Vec2>> =
+            std::collections::HashMap::new();
         for &(center, r) in &guide.circles {
             let big_r = r + inflate;
             // Vertices at most ~1 % of the clearance beyond the inflated circle.
@@ -682,7 +798,35 @@ impl Level {
             let n0 = (PI / (2.0 * rel).sqrt()).ceil().clamp(24.0, 128.0) as usize;
             let n = (n0 * refine).min(1024);
             let occ = (r + c) * (1.0 - 1e-9);
-            let g = push_group(&mut groups, &mut nodes, center, big_r, 0.0, TAU / n as f64, n, true, occ);
+            let delta = TAU / n as f64;
+            let table = tables
+                .entry(n)
+                .or_insert_with(|| (0..2 * n).map(|k| dir(0.5 * k as f64 * delta)).collect());
+            let g = groups.len();
+            let rho = big_r / (0.5 * delta).cos();
+            let first = nodes.len() as u32;
+            for j in 0..n {
+                let t = |k: usize| table[k % (2 * n)].perp();
+                nodes.push(Node {
+                    pos: center + table[2 * j + 1] * rho,
+                    lo: t(2 * j),
+                    hi: t(2 * j + 2),
+                    group: g as u32,
+                });
+            }
+            groups.push(Group {
+                center,
+                r_in: big_r,
+                rho,
+                alpha0: 0.0,
+                delta,
+                first,
+                len: n as u32,
+                closed: true,
+                prev: NONE,
+                next: NONE,
+                occluder_r: occ,
+            });
             max_excess = max_excess.max(groups[g].rho - r - c);
         }
         let step = TAU / (24 * refine) as f64;
@@ -692,14 +836,30 @@ impl Level {
             for i in 0..n {
                 let (prev, v, next) = (ring[(i + n - 1) % n], ring[i], ring[(i + 1) % n]);
                 let (din, dout) = (v - prev, next - v);
-                let turn = din.cross(dout).atan2(din.dot(dout));
+                let (cross, dot) = (din.cross(dout), din.dot(dout));
+                // A degenerate, zero-width spike (or a two-vertex "polygon") turns by π.
+                let turn = if cross == 0.0 && dot < 0.0 {
+                    PI
+                } else {
+                    cross.atan2(dot)
+                };
                 if turn.is_nan() || turn <= 1e-12 {
                     continue; // concave or straight: not a corner of the inflated outline
                 }
                 let k = (turn / step).ceil().max(1.0) as usize;
                 let alpha0 = din.y.atan2(din.x) - FRAC_PI_2;
                 let occ = c * (1.0 - 1e-9);
-                let g = push_group(&mut groups, &mut nodes, v, inflate, alpha0, turn / k as f64, k, false, occ);
+                let g = push_group(
+                    &mut groups,
+                    &mut nodes,
+                    v,
+                    inflate,
+                    alpha0,
+                    turn / k as f64,
+                    k,
+                    false,
+                    occ,
+                );
                 max_excess = max_excess.max(groups[g].rho - c);
                 vertex_group[i] = g as u32;
             }
@@ -716,14 +876,24 @@ impl Level {
             .enumerate()
             .map(|(i, g)| {
                 let pts = &nodes[g.first as usize..(g.first + g.len) as usize];
-                let env = AABB::from_points(pts.iter().map(|n: &Node| [n.pos.x, n.pos.y]).collect::<Vec<_>>().iter());
-                BoxEntry { envelope: env, id: i as u32 }
+                let env = AABB::from_points(
+                    pts.iter()
+                        .map(|n: &Node| [n.pos.x, n.pos.y])
+                        .collect::<Vec<_>>()
+                        .iter(),
+                );
+                BoxEntry {
+                    envelope: env,
+                    id: i as u32,
+                }
             })
             .collect();
         let valid = (0..nodes.len()).map(|_| AtomicU8::new(0)).collect();
         let group_tree: RTree<BoxEntry> = RTree::bulk_load(boxes);
         let env = group_tree.root().envelope();
-        let extent = (env.upper()[0] - env.lower()[0]).max(env.upper()[1] - env.lower()[1]).max(0.0);
+        let extent = (env.upper()[0] - env.lower()[0])
+            .max(env.upper()[1] - env.lower()[1])
+            .max(0.0);
         let mean_rho = groups.iter().map(|g| g.rho).sum::<f64>() / groups.len().max(1) as f64;
         Level {
             node_clearance: c + 0.5 * margin,
@@ -787,7 +957,11 @@ impl Level {
         let q = x - g.center;
         let d = norm(q);
         let len = g.len as i64;
-        let extra = if theta > 0.0 { (theta / g.delta).ceil() as i64 } else { 0 };
+        let extra = if theta > 0.0 {
+            (theta / g.delta).ceil() as i64
+        } else {
+            0
+        };
         let window = 2 + extra;
         if len <= 2 * window + 1 || d <= g.rho * (1.0 + 1e-9) {
             out.extend(g.first..g.first + g.len);
@@ -804,7 +978,11 @@ impl Level {
             };
             let jf = (a / g.delta - 0.5).round() as i64;
             for j in jf - window..=jf + window {
-                let j = if g.closed { j.rem_euclid(len) } else { j.clamp(0, len - 1) };
+                let j = if g.closed {
+                    j.rem_euclid(len)
+                } else {
+                    j.clamp(0, len - 1)
+                };
                 out.push(g.first + j as u32);
             }
         }
@@ -906,7 +1084,15 @@ impl Search<'_> {
     }
 
     /// Queues an unverified edge `from` → `to` unless it cannot improve `to`.
-    fn push(&self, from: u32, g: u64, p: Vec2, to: u32, st: &SearchState, out: &mut Vec<(St, u64)>) {
+    fn push(
+        &self,
+        from: u32,
+        g: u64,
+        p: Vec2,
+        to: u32,
+        st: &SearchState,
+        out: &mut Vec<(St, u64)>,
+    ) {
         if st.g_exp[to as usize] != UNSEEN {
             return;
         }
@@ -948,7 +1134,8 @@ impl Search<'_> {
                 if d > shadow.max {
                     continue;
                 }
-                self.level.candidates(grp, p, widening(d, self.start_depth), &mut cands);
+                self.level
+                    .candidates(grp, p, widening(d, self.start_depth), &mut cands);
                 for &w in &cands {
                     let node = &nodes[w as usize];
                     let u = node.pos - p;
@@ -971,7 +1158,11 @@ impl Search<'_> {
             let me = &nodes[n];
             let (lo, hi) = if cw { (-me.lo, -me.hi) } else { (me.lo, me.hi) };
             // Along the outline, keeping the obstacle on the same side.
-            let along = if cw { self.level.prev_node(n) } else { self.level.next_node(n) };
+            let along = if cw {
+                self.level.prev_node(n)
+            } else {
+                self.level.next_node(n)
+            };
             let along_id = along.map(|w| state_id(w, cw));
             if let Some(a) = along_id {
                 self.push(id, g, p, a, st, &mut out);
@@ -981,7 +1172,13 @@ impl Search<'_> {
             let mut r_min = 0.0;
             let mut r_max = self.level.band;
             loop {
-                let sel = WedgeNear { apex: p, lo, hi, r_min, r_max };
+                let sel = WedgeNear {
+                    apex: p,
+                    lo,
+                    hi,
+                    r_min,
+                    r_max,
+                };
                 let from = near.len();
                 near.extend(
                     self.level
@@ -999,7 +1196,11 @@ impl Search<'_> {
                     break;
                 }
                 r_min = r_max;
-                r_max = if r_max > self.level.extent { f64::INFINITY } else { 4.0 * r_max };
+                r_max = if r_max > self.level.extent {
+                    f64::INFINITY
+                } else {
+                    4.0 * r_max
+                };
             }
             for &gi in &near {
                 let grp = &groups[gi as usize];
@@ -1011,11 +1212,18 @@ impl Search<'_> {
                     let node = &nodes[w as usize];
                     let u = node.pos - p;
                     let len = norm(u);
-                    if len == 0.0 || !in_wedge(u, lo, hi, len, self.eps) || shadow.hidden(shadow.angle(u), len) {
+                    if len == 0.0
+                        || !in_wedge(u, lo, hi, len, self.eps)
+                        || shadow.hidden(shadow.angle(u), len)
+                    {
                         continue;
                     }
                     for arrive_cw in [false, true] {
-                        let (wl, wh) = if arrive_cw { (-node.lo, -node.hi) } else { (node.lo, node.hi) };
+                        let (wl, wh) = if arrive_cw {
+                            (-node.lo, -node.hi)
+                        } else {
+                            (node.lo, node.hi)
+                        };
                         let to = state_id(w as usize, arrive_cw);
                         if Some(to) != along_id && in_wedge(u, wl, wh, len, self.eps) {
                             self.push(id, g, p, to, st, &mut out);
@@ -1105,7 +1313,11 @@ impl Shadow {
         let t = (d2 - r2).sqrt();
         let ac = self.angle(v);
         let bins = self.horizon.len() as f64;
-        let shifts: &[f64] = if self.span > PI { &[-TAU, 0.0, TAU] } else { &[0.0] };
+        let shifts: &[f64] = if self.span > PI {
+            &[-TAU, 0.0, TAU]
+        } else {
+            &[0.0]
+        };
         for &shift in shifts {
             let b0 = ((ac - half + shift) / self.width).ceil().max(0.0);
             let b1 = ((ac + half + shift) / self.width).floor().min(bins);
@@ -1149,15 +1361,24 @@ impl Topology {
                 Shape::Edge { a, b } => (a + b) * 0.5,
             })
             .collect();
-        let boxes: Vec<BoxEntry> =
-            primitives.iter().enumerate().map(|(i, p)| BoxEntry { envelope: p.envelope(), id: i as u32 }).collect();
+        let boxes: Vec<BoxEntry> = primitives
+            .iter()
+            .enumerate()
+            .map(|(i, p)| BoxEntry {
+                envelope: p.envelope(),
+                id: i as u32,
+            })
+            .collect();
         let tree = RTree::bulk_load(boxes);
         let reach = 2.0 * clearance;
         let mut pairs = Vec::new();
         for (i, p) in primitives.iter().enumerate() {
             let e = p.envelope();
             let (lo, hi) = (e.lower(), e.upper());
-            let env = AABB::from_corners([lo[0] - reach, lo[1] - reach], [hi[0] + reach, hi[1] + reach]);
+            let env = AABB::from_corners(
+                [lo[0] - reach, lo[1] - reach],
+                [hi[0] + reach, hi[1] + reach],
+            );
             for entry in tree.locate_in_envelope_intersecting(&env) {
                 let j = entry.id as usize;
                 if j <= i {
@@ -1181,7 +1402,8 @@ impl Topology {
         let mut size = vec![1u32; n];
         let mut path = Vec::new();
         for &(i, j, m) in &self.pairs {
-            let w = crossings(self.anchors[i as usize], m, s, g) + crossings(m, self.anchors[j as usize], s, g);
+            let w = crossings(self.anchors[i as usize], m, s, g)
+                + crossings(m, self.anchors[j as usize], s, g);
             let (ri, pi) = find(&mut parent, &mut pot, &mut path, i);
             let (rj, pj) = find(&mut parent, &mut pot, &mut path, j);
             if ri == rj {
@@ -1241,17 +1463,32 @@ fn crossings(a: Vec2, b: Vec2, s: Vec2, g: Vec2) -> i64 {
 /// distance.
 fn core_closest(p: &Shape, q: &Shape) -> (Vec2, Vec2, f64) {
     match (*p, *q) {
-        (Shape::Circle { center: c1, radius_nm: r1 }, Shape::Circle { center: c2, radius_nm: r2 }) => {
+        (
+            Shape::Circle {
+                center: c1,
+                radius_nm: r1,
+            },
+            Shape::Circle {
+                center: c2,
+                radius_nm: r2,
+            },
+        ) => {
             let d = c1.distance(c2);
             if d > r1 + r2 {
                 let u = (c2 - c1) * (1.0 / d);
                 (c1 + u * r1, c2 - u * r2, d - r1 - r2)
             } else {
-                let m = if d > 0.0 { c1 + (c2 - c1) * (r1.min(d) / d) } else { c1 };
+                let m = if d > 0.0 {
+                    c1 + (c2 - c1) * (r1.min(d) / d)
+                } else {
+                    c1
+                };
                 (m, m, 0.0)
             }
         }
-        (Shape::Circle { center, radius_nm }, Shape::Edge { a, b }) => circle_edge(center, radius_nm, a, b),
+        (Shape::Circle { center, radius_nm }, Shape::Edge { a, b }) => {
+            circle_edge(center, radius_nm, a, b)
+        }
         (Shape::Edge { a, b }, Shape::Circle { center, radius_nm }) => {
             let (x, y, d) = circle_edge(center, radius_nm, a, b);
             (y, x, d)
@@ -1266,7 +1503,11 @@ fn core_closest(p: &Shape, q: &Shape) -> (Vec2, Vec2, f64) {
 fn circle_edge(center: Vec2, r: f64, a: Vec2, b: Vec2) -> (Vec2, Vec2, f64) {
     let q = closest_on_segment(center, a, b);
     let d = q.distance(center);
-    if d > r { (center + (q - center) * (r / d), q, d - r) } else { (q, q, 0.0) }
+    if d > r {
+        (center + (q - center) * (r / d), q, d - r)
+    } else {
+        (q, q, 0.0)
+    }
 }
 
 /// Closest points of segments `a`–`b` and `c`–`d` (equal when they meet).
@@ -1302,18 +1543,31 @@ mod tests {
     use crate::obstacle::Circle;
 
     fn circle(x: f64, y: f64, r: f64) -> Obstacle {
-        Obstacle::Circle(Circle { center: Vec2::new(x, y), radius_nm: r })
+        Obstacle::Circle(Circle {
+            center: Vec2::new(x, y),
+            radius_nm: r,
+        })
     }
 
     fn poly(v: &[(f64, f64)]) -> Obstacle {
-        Obstacle::Polygon(Polygon::new(v.iter().map(|&(x, y)| Vec2::new(x, y)).collect()))
+        Obstacle::Polygon(Polygon::new(
+            v.iter().map(|&(x, y)| Vec2::new(x, y)).collect(),
+        ))
     }
 
     /// Independent check: brute-force segment clearance over all obstacles.
     fn assert_safe(obstacles: &[Obstacle], path: &[Vec2], c: f64) {
         for w in path.windows(2) {
-            let cl = obstacles.iter().map(|o| o.segment_clearance_nm(w[0], w[1])).fold(f64::INFINITY, f64::min);
-            assert!(cl >= c, "segment {:?}-{:?} has clearance {cl} < {c}", w[0], w[1]);
+            let cl = obstacles
+                .iter()
+                .map(|o| o.segment_clearance_nm(w[0], w[1]))
+                .fold(f64::INFINITY, f64::min);
+            assert!(
+                cl >= c,
+                "segment {:?}-{:?} has clearance {cl} < {c}",
+                w[0],
+                w[1]
+            );
         }
     }
 
@@ -1326,7 +1580,9 @@ mod tests {
                 assert_safe(obstacles, &pts, c);
                 (pts, stats)
             }
-            GuidePath::Unreachable { reason } => panic!("unexpectedly unreachable: {reason} ({stats:?})"),
+            GuidePath::Unreachable { reason } => {
+                panic!("unexpectedly unreachable: {reason} ({stats:?})")
+            }
         }
     }
 
@@ -1341,28 +1597,56 @@ mod tests {
         assert!(in_wedge(Vec2::new(2.0, 0.5), lo, hi, 2.06, 0.0));
         assert!(!in_wedge(Vec2::new(-2.0, -0.5), lo, hi, 2.06, 0.0));
         assert!(!in_wedge(Vec2::new(0.0, 1.0), lo, hi, 1.0, 0.0));
-        let w = WedgeNear { apex: Vec2::ZERO, lo, hi, r_min: 0.0, r_max: f64::INFINITY };
+        let w = WedgeNear {
+            apex: Vec2::ZERO,
+            lo,
+            hi,
+            r_min: 0.0,
+            r_max: f64::INFINITY,
+        };
         assert!(w.hits(&AABB::from_corners([5.0, 1.0], [6.0, 2.0]), true));
         assert!(!w.hits(&AABB::from_corners([-6.0, 1.0], [-5.0, 2.0]), true));
         assert!(!w.hits(&AABB::from_corners([1.0, 5.0], [2.0, 6.0]), true));
-        let band = WedgeNear { apex: Vec2::ZERO, lo, hi, r_min: 3.0, r_max: 5.5 };
+        let band = WedgeNear {
+            apex: Vec2::ZERO,
+            lo,
+            hi,
+            r_min: 3.0,
+            r_max: 5.5,
+        };
         assert!(band.hits(&AABB::from_corners([5.0, 1.0], [6.0, 2.0]), true));
         assert!(!band.hits(&AABB::from_corners([2.0, 0.5], [6.0, 2.0]), true));
         assert!(band.hits(&AABB::from_corners([2.0, 0.5], [6.0, 2.0]), false));
         assert!(!band.hits(&AABB::from_corners([6.0, 0.5], [7.0, 2.0]), false));
-        assert!(segment_hits_box(Vec2::ZERO, Vec2::new(4.0, 4.0), Vec2::new(1.0, 1.0), Vec2::new(2.0, 2.0)));
-        assert!(!segment_hits_box(Vec2::ZERO, Vec2::new(4.0, 0.0), Vec2::new(1.0, 1.0), Vec2::new(2.0, 2.0)));
+        assert!(segment_hits_box(
+            Vec2::ZERO,
+            Vec2::new(4.0, 4.0),
+            Vec2::new(1.0, 1.0),
+            Vec2::new(2.0, 2.0)
+        ));
+        assert!(!segment_hits_box(
+            Vec2::ZERO,
+            Vec2::new(4.0, 0.0),
+            Vec2::new(1.0, 1.0),
+            Vec2::new(2.0, 2.0)
+        ));
     }
 
     #[test]
     fn straight_line_when_clear() {
         let obs = vec![circle(5.0, 5.0, 1.0)];
         let (s, g) = (Vec2::new(0.0, 0.0), Vec2::new(10.0, 0.0));
-        assert_eq!(shortest_safe_path(&obs, s, g, 1.0), GuidePath::Path(vec![s, g]));
+        assert_eq!(
+            shortest_safe_path(&obs, s, g, 1.0),
+            GuidePath::Path(vec![s, g])
+        );
         let (p, stats) = solve(&obs, s, g, 1.0);
         assert_eq!(p, vec![s, g]);
         assert!(stats.straight);
-        assert_eq!(shortest_safe_path(&[], s, g, 1.0), GuidePath::Path(vec![s, g]));
+        assert_eq!(
+            shortest_safe_path(&[], s, g, 1.0),
+            GuidePath::Path(vec![s, g])
+        );
     }
 
     #[test]
@@ -1379,7 +1663,10 @@ mod tests {
         let exact = 2.0 * tangent + arc;
         let got = length(&p);
         assert!(got >= exact - 1e-9, "{got} < analytic {exact}");
-        assert!(got <= exact * 1.01, "{got} is more than 1% above analytic {exact}");
+        assert!(
+            got <= exact * 1.01,
+            "{got} is more than 1% above analytic {exact}"
+        );
     }
 
     /// Length of the shortest path from `p` around circle (`c`, `r`) counter-clockwise
@@ -1398,7 +1685,10 @@ mod tests {
         let (s, g) = (Vec2::new(0.5, 0.0), Vec2::new(0.0, 10.0));
         let (p, stats) = solve(&obs, s, g, c);
         assert_eq!(stats.level, Some(0));
-        assert!(p.iter().all(|q| q.x >= 0.0), "should pass on the right: {p:?}");
+        assert!(
+            p.iter().all(|q| q.x >= 0.0),
+            "should pass on the right: {p:?}"
+        );
         // Analytic: tangent to the rounded corner at (3, 4), up the offset edge x = 4, and
         // (mirrored: from the goal, clockwise) around the corner at (3, 6).
         let low = tangent_then_arc(s, Vec2::new(3.0, 4.0), c, 0.0);
@@ -1406,7 +1696,10 @@ mod tests {
         let high = tangent_then_arc(mirror(g), mirror(Vec2::new(3.0, 6.0)), c, 0.0);
         let exact = low + 2.0 + high;
         let got = length(&p);
-        assert!(got >= exact - 1e-9 && got <= exact * 1.01, "{got} vs analytic {exact}");
+        assert!(
+            got >= exact - 1e-9 && got <= exact * 1.01,
+            "{got} vs analytic {exact}"
+        );
     }
 
     #[test]
@@ -1424,7 +1717,10 @@ mod tests {
         ])];
         let (s, g) = (Vec2::new(0.0, 4.0), Vec2::new(0.0, 15.0));
         let (p, _) = solve(&obs, s, g, 1.0);
-        assert!(p.iter().any(|q| q.y < -0.9), "must leave the U southwards: {p:?}");
+        assert!(
+            p.iter().any(|q| q.y < -0.9),
+            "must leave the U southwards: {p:?}"
+        );
         assert!(length(&p) > 20.0);
     }
 
@@ -1442,7 +1738,13 @@ mod tests {
         assert!(p.iter().any(|q| q.y < 0.0));
     }
 
-    fn ring(n: usize, radius: f64, r: f64, skip: Option<usize>, gap_nm: Option<f64>) -> Vec<Obstacle> {
+    fn ring(
+        n: usize,
+        radius: f64,
+        r: f64,
+        skip: Option<usize>,
+        gap_nm: Option<f64>,
+    ) -> Vec<Obstacle> {
         // Circles on a ring; with `skip`, circle `skip` is removed and its neighbours
         // are moved so that the surface gap between them is `gap_nm`.
         let mut obs = Vec::new();
@@ -1590,7 +1892,10 @@ mod tests {
 
     #[test]
     fn zero_clearance_avoids_the_interior() {
-        let obs = vec![circle(0.0, 5.0, 1.0), poly(&[(2.0, 8.0), (4.0, 8.0), (3.0, 12.0)])];
+        let obs = vec![
+            circle(0.0, 5.0, 1.0),
+            poly(&[(2.0, 8.0), (4.0, 8.0), (3.0, 12.0)]),
+        ];
         let (p, _) = solve(&obs, Vec2::ZERO, Vec2::new(3.0, 15.0), 0.0);
         for w in p.windows(2) {
             for o in &obs {
@@ -1620,7 +1925,9 @@ mod tests {
 
     #[test]
     fn overlapping_circles_swallow_vertices_and_wall_is_passed_at_its_end() {
-        let obs: Vec<Obstacle> = (0..50).map(|i| circle(i as f64 * 0.4 - 10.0, 0.0, 0.5)).collect();
+        let obs: Vec<Obstacle> = (0..50)
+            .map(|i| circle(i as f64 * 0.4 - 10.0, 0.0, 0.5))
+            .collect();
         let (p, _) = solve(&obs, Vec2::new(0.0, -5.0), Vec2::new(0.0, 5.0), 1.0);
         assert!(p.iter().any(|q| q.x > 9.0 || q.x < -10.5), "{p:?}");
     }
@@ -1631,7 +1938,13 @@ mod tests {
         for seed in 1..=20u64 {
             let mut s = seed * 7919;
             let obs: Vec<Obstacle> = (0..300)
-                .map(|_| circle(rng(&mut s) * 60.0, rng(&mut s) * 60.0, 0.2 + rng(&mut s) * 0.8))
+                .map(|_| {
+                    circle(
+                        rng(&mut s) * 60.0,
+                        rng(&mut s) * 60.0,
+                        0.2 + rng(&mut s) * 0.8,
+                    )
+                })
                 .collect();
             let start = Vec2::new(-2.0, rng(&mut s) * 60.0);
             let goal = Vec2::new(62.0, rng(&mut s) * 60.0);

@@ -49,14 +49,23 @@ impl Primitive {
                 let d = p - center;
                 let dist = d.norm();
                 if dist <= radius_nm {
-                    Nearest { clearance_nm: 0.0, point: p }
+                    Nearest {
+                        clearance_nm: 0.0,
+                        point: p,
+                    }
                 } else {
-                    Nearest { clearance_nm: dist - radius_nm, point: center + d * (radius_nm / dist) }
+                    Nearest {
+                        clearance_nm: dist - radius_nm,
+                        point: center + d * (radius_nm / dist),
+                    }
                 }
             }
             Shape::Edge { a, b } => {
                 let q = closest_on_segment(p, a, b);
-                Nearest { clearance_nm: p.distance(q), point: q }
+                Nearest {
+                    clearance_nm: p.distance(q),
+                    point: q,
+                }
             }
         }
     }
@@ -75,9 +84,10 @@ impl RTreeObject for Primitive {
     type Envelope = AABB<[f64; 2]>;
     fn envelope(&self) -> Self::Envelope {
         match self.shape {
-            Shape::Circle { center, radius_nm: r } => {
-                AABB::from_corners([center.x - r, center.y - r], [center.x + r, center.y + r])
-            }
+            Shape::Circle {
+                center,
+                radius_nm: r,
+            } => AABB::from_corners([center.x - r, center.y - r], [center.x + r, center.y + r]),
             Shape::Edge { a, b } => AABB::from_corners([a.x, a.y], [b.x, b.y]),
         }
     }
@@ -129,16 +139,29 @@ impl<'a> ObstacleIndex<'a> {
             match o {
                 Obstacle::Circle(c) => prims.push(Primitive {
                     obstacle: i,
-                    shape: Shape::Circle { center: c.center, radius_nm: c.radius_nm },
+                    shape: Shape::Circle {
+                        center: c.center,
+                        radius_nm: c.radius_nm,
+                    },
                 }),
                 Obstacle::Polygon(p) => {
-                    prims.extend(p.edges().map(|(a, b)| Primitive { obstacle: i, shape: Shape::Edge { a, b } }));
+                    prims.extend(p.edges().map(|(a, b)| Primitive {
+                        obstacle: i,
+                        shape: Shape::Edge { a, b },
+                    }));
                     let (lo, hi) = o.bounds();
-                    boxes.push(PolygonBox { obstacle: i, envelope: AABB::from_corners([lo.x, lo.y], [hi.x, hi.y]) });
+                    boxes.push(PolygonBox {
+                        obstacle: i,
+                        envelope: AABB::from_corners([lo.x, lo.y], [hi.x, hi.y]),
+                    });
                 }
             }
         }
-        ObstacleIndex { obstacles, primitives: RTree::bulk_load(prims), polygons: RTree::bulk_load(boxes) }
+        ObstacleIndex {
+            obstacles,
+            primitives: RTree::bulk_load(prims),
+            polygons: RTree::bulk_load(boxes),
+        }
     }
 
     /// The obstacles indexed.
@@ -149,8 +172,15 @@ impl<'a> ObstacleIndex<'a> {
     /// Appends to `out` every primitive whose bounding box comes within `range_nm` of `p`
     /// (a superset of those whose clearance is below `range_nm`).
     pub fn primitives_near(&self, p: Vec2, range_nm: f64, out: &mut Vec<Primitive>) {
-        let env = AABB::from_corners([p.x - range_nm, p.y - range_nm], [p.x + range_nm, p.y + range_nm]);
-        out.extend(self.primitives.locate_in_envelope_intersecting(&env).copied());
+        let env = AABB::from_corners(
+            [p.x - range_nm, p.y - range_nm],
+            [p.x + range_nm, p.y + range_nm],
+        );
+        out.extend(
+            self.primitives
+                .locate_in_envelope_intersecting(&env)
+                .copied(),
+        );
     }
 
     /// A polygon obstacle that strictly contains `p`, if any.
@@ -164,12 +194,17 @@ impl<'a> ObstacleIndex<'a> {
     /// The obstacle nearest to `p` and its clearance; `None` without obstacles.
     pub fn nearest(&self, p: Vec2) -> Option<ClearanceTo> {
         if let Some(i) = self.containing(p) {
-            return Some(ClearanceTo { clearance_nm: 0.0, obstacle: i });
+            return Some(ClearanceTo {
+                clearance_nm: 0.0,
+                obstacle: i,
+            });
         }
-        self.primitives.nearest_neighbor(&[p.x, p.y]).map(|prim| ClearanceTo {
-            clearance_nm: prim.nearest(p).clearance_nm,
-            obstacle: prim.obstacle,
-        })
+        self.primitives
+            .nearest_neighbor(&[p.x, p.y])
+            .map(|prim| ClearanceTo {
+                clearance_nm: prim.nearest(p).clearance_nm,
+                obstacle: prim.obstacle,
+            })
     }
 
     /// The obstacle nearest to segment `a`–`b` and the clearance of the whole segment.
@@ -185,11 +220,17 @@ impl<'a> ObstacleIndex<'a> {
         }
         // No point of the segment can be farther than this from everything nearer.
         let r = best.clearance_nm;
-        let env = AABB::from_corners([a.x.min(b.x) - r, a.y.min(b.y) - r], [a.x.max(b.x) + r, a.y.max(b.y) + r]);
+        let env = AABB::from_corners(
+            [a.x.min(b.x) - r, a.y.min(b.y) - r],
+            [a.x.max(b.x) + r, a.y.max(b.y) + r],
+        );
         for prim in self.primitives.locate_in_envelope_intersecting(&env) {
             let c = prim.segment_clearance_nm(a, b);
             if c < best.clearance_nm {
-                best = ClearanceTo { clearance_nm: c, obstacle: prim.obstacle };
+                best = ClearanceTo {
+                    clearance_nm: c,
+                    obstacle: prim.obstacle,
+                };
             }
         }
         // A segment cannot enter a polygon without crossing an edge, and its ends are
@@ -213,7 +254,10 @@ impl<'a> ObstacleIndex<'a> {
             return None;
         }
         let e = self.primitives.root().envelope();
-        Some((Vec2::new(e.lower()[0], e.lower()[1]), Vec2::new(e.upper()[0], e.upper()[1])))
+        Some((
+            Vec2::new(e.lower()[0], e.lower()[1]),
+            Vec2::new(e.upper()[0], e.upper()[1]),
+        ))
     }
 }
 
@@ -236,9 +280,16 @@ mod tests {
             .map(|i| {
                 let c = Vec2::new(rng(&mut s) * 40.0, rng(&mut s) * 40.0);
                 if i % 3 == 0 {
-                    Obstacle::Polygon(Polygon::new(vec![c, c + Vec2::new(1.0, 0.2), c + Vec2::new(0.3, 1.1)]))
+                    Obstacle::Polygon(Polygon::new(vec![
+                        c,
+                        c + Vec2::new(1.0, 0.2),
+                        c + Vec2::new(0.3, 1.1),
+                    ]))
                 } else {
-                    Obstacle::Circle(Circle { center: c, radius_nm: rng(&mut s) })
+                    Obstacle::Circle(Circle {
+                        center: c,
+                        radius_nm: rng(&mut s),
+                    })
                 }
             })
             .collect()
@@ -252,19 +303,30 @@ mod tests {
         for _ in 0..300 {
             let a = Vec2::new(rng(&mut s) * 44.0 - 2.0, rng(&mut s) * 44.0 - 2.0);
             let b = a + Vec2::new(rng(&mut s) * 4.0 - 2.0, rng(&mut s) * 4.0 - 2.0);
-            let brute = obstacles.iter().map(|o| o.clearance_nm(a)).fold(f64::INFINITY, f64::min);
+            let brute = obstacles
+                .iter()
+                .map(|o| o.clearance_nm(a))
+                .fold(f64::INFINITY, f64::min);
             let got = index.nearest(a).unwrap().clearance_nm;
             assert!((brute - got).abs() < 1e-12, "point {a:?}: {brute} vs {got}");
-            let brute_seg =
-                obstacles.iter().map(|o| o.segment_clearance_nm(a, b)).fold(f64::INFINITY, f64::min);
+            let brute_seg = obstacles
+                .iter()
+                .map(|o| o.segment_clearance_nm(a, b))
+                .fold(f64::INFINITY, f64::min);
             let got_seg = index.segment_nearest(a, b).unwrap().clearance_nm;
-            assert!((brute_seg - got_seg).abs() < 1e-12, "segment {a:?}-{b:?}: {brute_seg} vs {got_seg}");
+            assert!(
+                (brute_seg - got_seg).abs() < 1e-12,
+                "segment {a:?}-{b:?}: {brute_seg} vs {got_seg}"
+            );
             // primitives_near finds every obstacle within 1.5 Nm.
             let mut near = Vec::new();
             index.primitives_near(a, 1.5, &mut near);
             for (i, o) in obstacles.iter().enumerate() {
                 if o.clearance_nm(a) < 1.5 && index.containing(a) != Some(i) {
-                    assert!(near.iter().any(|p| p.obstacle == i), "obstacle {i} missed near {a:?}");
+                    assert!(
+                        near.iter().any(|p| p.obstacle == i),
+                        "obstacle {i} missed near {a:?}"
+                    );
                 }
             }
         }

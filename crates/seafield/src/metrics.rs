@@ -46,7 +46,11 @@ pub fn evaluate(points: &[TrajectoryPoint], obstacles: &[Obstacle]) -> RouteMetr
     let mut consider = |c: Option<crate::index::ClearanceTo>, segment: usize| {
         if let Some(c) = c {
             if min_clearance.is_none_or(|m| c.clearance_nm < m.clearance_nm) {
-                min_clearance = Some(MinClearance { clearance_nm: c.clearance_nm, obstacle: c.obstacle, segment });
+                min_clearance = Some(MinClearance {
+                    clearance_nm: c.clearance_nm,
+                    obstacle: c.obstacle,
+                    segment,
+                });
             }
         }
     };
@@ -72,6 +76,21 @@ pub fn evaluate(points: &[TrajectoryPoint], obstacles: &[Obstacle]) -> RouteMetr
     }
 }
 
+/// How much longer a route is than the shortest safe path: (route length + the distance
+/// left from its end to the goal) / the shortest safe length. The route stops within d1 of
+/// the goal while the shortest path runs to the goal itself, hence the distance left.
+/// `None` when the shortest length is not positive or the plan did not reach the goal.
+pub fn length_ratio(plan: &crate::plan::Plan, goal: Vec2) -> Option<f64> {
+    if !plan.outcome.is_reached() {
+        return None;
+    }
+    let shortest = plan.guide_length_nm().filter(|&s| s > 0.0)?;
+    let pos: Vec<Vec2> = plan.points.iter().map(|p| p.position).collect();
+    let length: f64 = pos.windows(2).map(|w| w[0].distance(w[1])).sum();
+    let left = pos.last().map_or(0.0, |e| e.distance(goal));
+    Some((length + left) / shortest)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -79,9 +98,20 @@ mod tests {
 
     #[test]
     fn metrics_of_a_dogleg_past_a_circle() {
-        let pt = |t: f64, x: f64, y: f64, c: f64| TrajectoryPoint { t_s: t, position: Vec2::new(x, y), course_deg: c };
-        let route = [pt(0.0, 0.0, 0.0, 0.0), pt(60.0, 0.0, 3.0, 0.0), pt(120.0, 4.0, 6.0, 53.13)];
-        let obstacles = [Obstacle::Circle(Circle { center: Vec2::new(2.0, 1.0), radius_nm: 0.5 })];
+        let pt = |t: f64, x: f64, y: f64, c: f64| TrajectoryPoint {
+            t_s: t,
+            position: Vec2::new(x, y),
+            course_deg: c,
+        };
+        let route = [
+            pt(0.0, 0.0, 0.0, 0.0),
+            pt(60.0, 0.0, 3.0, 0.0),
+            pt(120.0, 4.0, 6.0, 53.13),
+        ];
+        let obstacles = [Obstacle::Circle(Circle {
+            center: Vec2::new(2.0, 1.0),
+            radius_nm: 0.5,
+        })];
         let m = evaluate(&route, &obstacles);
         assert_eq!(m.steps, 2);
         assert_eq!(m.duration_s, 120.0);

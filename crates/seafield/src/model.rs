@@ -73,7 +73,11 @@ impl EscapeStrategy {
     ];
     /// The name used in scenario files and reports.
     pub fn name(self) -> &'static str {
-        Self::ALL.iter().find(|(s, _)| *s == self).map(|(_, n)| *n).unwrap_or("guide")
+        Self::ALL
+            .iter()
+            .find(|(s, _)| *s == self)
+            .map(|(_, n)| *n)
+            .unwrap_or("guide")
     }
     /// The strategy with this name in scenario files.
     pub fn from_name(name: &str) -> Option<Self> {
@@ -100,7 +104,11 @@ impl RepulsionFrom {
     ];
     /// The name used in scenario files.
     pub fn name(self) -> &'static str {
-        Self::ALL.iter().find(|(s, _)| *s == self).map(|(_, n)| *n).unwrap_or("safety-boundary")
+        Self::ALL
+            .iter()
+            .find(|(s, _)| *s == self)
+            .map(|(_, n)| *n)
+            .unwrap_or("safety-boundary")
     }
     /// The choice with this name in scenario files.
     pub fn from_name(name: &str) -> Option<Self> {
@@ -192,15 +200,27 @@ pub struct ValidationError {
     pub problem: String,
 }
 
-fn bad(field: impl Into<String>, value: impl ToString, problem: impl Into<String>) -> ValidationError {
-    ValidationError { field: field.into(), value: value.to_string(), problem: problem.into() }
+fn bad(
+    field: impl Into<String>,
+    value: impl ToString,
+    problem: impl Into<String>,
+) -> ValidationError {
+    ValidationError {
+        field: field.into(),
+        value: value.to_string(),
+        problem: problem.into(),
+    }
 }
 
 /// A number as a user would write it: plain, or in exponent form when very large or small
 /// (so `1e308` does not print as 309 digits).
 pub fn fmt_num(v: f64) -> String {
     let a = v.abs();
-    if a != 0.0 && a.is_finite() && !(1e-6..1e9).contains(&a) { format!("{v:e}") } else { v.to_string() }
+    if a != 0.0 && a.is_finite() && !(1e-6..1e9).contains(&a) {
+        format!("{v:e}")
+    } else {
+        v.to_string()
+    }
 }
 
 fn fmt_point(p: Vec2) -> String {
@@ -208,21 +228,60 @@ fn fmt_point(p: Vec2) -> String {
 }
 
 fn finite(field: &str, v: f64) -> Result<(), ValidationError> {
-    if v.is_finite() { Ok(()) } else { Err(bad(field, fmt_num(v), "must be a finite number")) }
+    if v.is_finite() {
+        Ok(())
+    } else {
+        Err(bad(field, fmt_num(v), "must be a finite number"))
+    }
 }
 
+/// Largest coordinate accepted, Nm: a local plane far larger than the Earth is a mistake,
+/// and squares of such numbers would overflow.
+pub const MAX_COORDINATE_NM: f64 = 1e6;
+
 fn finite_point(field: &str, p: Vec2) -> Result<(), ValidationError> {
-    if p.is_finite() { Ok(()) } else { Err(bad(field, fmt_point(p), "must be finite numbers")) }
+    if !p.is_finite() {
+        return Err(bad(field, fmt_point(p), "must be finite numbers"));
+    }
+    if p.x.abs() > MAX_COORDINATE_NM || p.y.abs() > MAX_COORDINATE_NM {
+        return Err(bad(
+            field,
+            fmt_point(p),
+            format!("is beyond ±{MAX_COORDINATE_NM:e} Nm of the origin"),
+        ));
+    }
+    Ok(())
+}
+
+fn distance(field: &str, v: f64) -> Result<(), ValidationError> {
+    non_negative(field, v)?;
+    if v <= MAX_COORDINATE_NM {
+        Ok(())
+    } else {
+        Err(bad(
+            field,
+            fmt_num(v),
+            format!("must be at most {MAX_COORDINATE_NM:e} Nm"),
+        ))
+    }
 }
 
 fn positive(field: &str, v: f64) -> Result<(), ValidationError> {
     finite(field, v)?;
-    if v > 0.0 { Ok(()) } else { Err(bad(field, fmt_num(v), "must be greater than 0")) }
+    if v > 0.0 {
+        Ok(())
+    } else {
+        Err(bad(field, fmt_num(v), "must be greater than 0"))
+    }
 }
 
 fn non_negative(field: &str, v: f64) -> Result<(), ValidationError> {
     finite(field, v)?;
-    if v >= 0.0 { Ok(()) } else { Err(bad(field, fmt_num(v), "must not be negative")) }
+    if v >= 0.0 {
+        Ok(())
+    } else {
+        Err(bad(field, fmt_num(v), "must not be negative"))
+    }
 }
 
 impl PlannerConfig {
@@ -236,8 +295,9 @@ impl PlannerConfig {
         positive("planner.repulsion", self.repulsion)?;
         positive("planner.time_step", self.time_step_s)?;
         non_negative("planner.circulation", self.circulation)?;
-        non_negative("planner.safety_distance", self.safety_distance_nm)?;
+        distance("planner.safety_distance", self.safety_distance_nm)?;
         positive("planner.detection_range", self.detection_range_nm)?;
+        distance("planner.detection_range", self.detection_range_nm)?;
         if self.detection_range_nm <= self.safety_distance_nm {
             return Err(bad(
                 "planner.detection_range",
@@ -284,11 +344,18 @@ impl Scenario {
             non_negative(&format!("vessels[{i}].radius"), v.radius_nm)?;
         }
         let safety = self.planner.safety_distance_nm;
-        for (field, p) in [("ship.position", s.position), ("goal.position", self.goal.position)] {
+        for (field, p) in [
+            ("ship.position", s.position),
+            ("goal.position", self.goal.position),
+        ] {
             for (i, o) in self.obstacles.iter().enumerate() {
                 let c = o.clearance_nm(p);
                 if c == 0.0 {
-                    return Err(bad(field, fmt_point(p), format!("is inside obstacles[{i}]")));
+                    return Err(bad(
+                        field,
+                        fmt_point(p),
+                        format!("is inside obstacles[{i}]"),
+                    ));
                 }
                 if c < safety {
                     return Err(bad(
@@ -309,16 +376,20 @@ fn validate_obstacle(i: usize, o: &Obstacle) -> Result<(), ValidationError> {
     match o {
         Obstacle::Circle(Circle { center, radius_nm }) => {
             finite_point(&format!("obstacles[{i}].center"), *center)?;
-            non_negative(&format!("obstacles[{i}].radius"), *radius_nm)
+            distance(&format!("obstacles[{i}].radius"), *radius_nm)
         }
         Obstacle::Polygon(p) => {
             let field = format!("obstacles[{i}].vertices");
             let v = p.vertices();
-            if let Some(q) = v.iter().find(|q| !q.is_finite()) {
-                return Err(bad(field, fmt_point(*q), "vertices must be finite numbers"));
+            for q in v {
+                finite_point(&field, *q)?;
             }
             if v.len() < 3 {
-                return Err(bad(field, format!("{} distinct vertices", v.len()), "a polygon needs at least 3"));
+                return Err(bad(
+                    field,
+                    format!("{} distinct vertices", v.len()),
+                    "a polygon needs at least 3",
+                ));
             }
             if let Some((a, b)) = p.self_intersection() {
                 return Err(bad(
@@ -328,7 +399,11 @@ fn validate_obstacle(i: usize, o: &Obstacle) -> Result<(), ValidationError> {
                 ));
             }
             if p.area_nm2() <= 0.0 {
-                return Err(bad(field, format!("{} vertices", v.len()), "the polygon has zero area"));
+                return Err(bad(
+                    field,
+                    format!("{} vertices", v.len()),
+                    "the polygon has zero area",
+                ));
             }
             Ok(())
         }
@@ -343,9 +418,20 @@ mod tests {
     fn scenario() -> Scenario {
         Scenario {
             name: None,
-            ship: Ship { position: Vec2::ZERO, course_deg: 0.0, speed_kn: 10.0, max_turn_rate_deg_per_min: None },
-            goal: Goal { position: Vec2::new(0.0, 10.0), radius_nm: 0.2 },
-            obstacles: vec![Obstacle::Circle(Circle { center: Vec2::new(0.0, 5.0), radius_nm: 0.5 })],
+            ship: Ship {
+                position: Vec2::ZERO,
+                course_deg: 0.0,
+                speed_kn: 10.0,
+                max_turn_rate_deg_per_min: None,
+            },
+            goal: Goal {
+                position: Vec2::new(0.0, 10.0),
+                radius_nm: 0.2,
+            },
+            obstacles: vec![Obstacle::Circle(Circle {
+                center: Vec2::new(0.0, 5.0),
+                radius_nm: 0.5,
+            })],
             vessels: vec![],
             planner: PlannerConfig::default(),
         }
@@ -373,7 +459,10 @@ mod tests {
         assert_eq!(e.field, "goal.position");
         assert!(e.problem.contains("safety distance"), "{e}");
         let mut s = scenario();
-        s.obstacles.push(Obstacle::Polygon(Polygon::new(vec![Vec2::ZERO, Vec2::new(1.0, 0.0)])));
+        s.obstacles.push(Obstacle::Polygon(Polygon::new(vec![
+            Vec2::ZERO,
+            Vec2::new(1.0, 0.0),
+        ])));
         assert_eq!(s.validate().unwrap_err().field, "obstacles[1].vertices");
     }
 

@@ -126,7 +126,10 @@ impl Obstacle {
                 let d = p - c.center;
                 let dist = d.norm();
                 if dist <= c.radius_nm {
-                    return Nearest { clearance_nm: 0.0, point: p };
+                    return Nearest {
+                        clearance_nm: 0.0,
+                        point: p,
+                    };
                 }
                 Nearest {
                     clearance_nm: dist - c.radius_nm,
@@ -135,14 +138,23 @@ impl Obstacle {
             }
             Obstacle::Polygon(poly) => {
                 if poly.contains(p) {
-                    return Nearest { clearance_nm: 0.0, point: p };
+                    return Nearest {
+                        clearance_nm: 0.0,
+                        point: p,
+                    };
                 }
-                let mut best = Nearest { clearance_nm: f64::INFINITY, point: p };
+                let mut best = Nearest {
+                    clearance_nm: f64::INFINITY,
+                    point: p,
+                };
                 for (a, b) in poly.edges() {
                     let q = closest_on_segment(p, a, b);
                     let d = p.distance(q);
                     if d < best.clearance_nm {
-                        best = Nearest { clearance_nm: d, point: q };
+                        best = Nearest {
+                            clearance_nm: d,
+                            point: q,
+                        };
                     }
                 }
                 best
@@ -206,19 +218,26 @@ mod tests {
 
     #[test]
     fn polygon_is_stored_open_and_counter_clockwise() {
-        let Obstacle::Polygon(p) = square() else { unreachable!() };
+        let Obstacle::Polygon(p) = square() else {
+            unreachable!()
+        };
         assert_eq!(p.vertices().len(), 4);
         assert!((p.area_nm2() - 4.0).abs() < 1e-12);
     }
 
     #[test]
     fn circle_clearance_is_distance_to_centre_minus_radius() {
-        let c = Obstacle::Circle(Circle { center: Vec2::new(1.0, 1.0), radius_nm: 0.5 });
+        let c = Obstacle::Circle(Circle {
+            center: Vec2::new(1.0, 1.0),
+            radius_nm: 0.5,
+        });
         let n = c.nearest(Vec2::new(4.0, 5.0));
         assert!((n.clearance_nm - 4.5).abs() < 1e-12);
         assert!((n.point.x - 1.3).abs() < 1e-12 && (n.point.y - 1.4).abs() < 1e-12);
         assert_eq!(c.clearance_nm(Vec2::new(1.2, 1.0)), 0.0);
-        assert!((c.segment_clearance_nm(Vec2::new(-3.0, 3.0), Vec2::new(5.0, 3.0)) - 1.5).abs() < 1e-12);
+        assert!(
+            (c.segment_clearance_nm(Vec2::new(-3.0, 3.0), Vec2::new(5.0, 3.0)) - 1.5).abs() < 1e-12
+        );
     }
 
     #[test]
@@ -228,8 +247,13 @@ mod tests {
         assert!((s.clearance_nm(Vec2::new(5.0, 6.0)) - 5.0).abs() < 1e-12);
         assert!((s.clearance_nm(Vec2::new(1.0, -0.5)) - 0.5).abs() < 1e-12);
         // A segment passing over the square touches it.
-        assert_eq!(s.segment_clearance_nm(Vec2::new(-1.0, 1.0), Vec2::new(3.0, 1.0)), 0.0);
-        assert!((s.segment_clearance_nm(Vec2::new(-1.0, 3.0), Vec2::new(3.0, 3.0)) - 1.0).abs() < 1e-12);
+        assert_eq!(
+            s.segment_clearance_nm(Vec2::new(-1.0, 1.0), Vec2::new(3.0, 1.0)),
+            0.0
+        );
+        assert!(
+            (s.segment_clearance_nm(Vec2::new(-1.0, 3.0), Vec2::new(3.0, 3.0)) - 1.0).abs() < 1e-12
+        );
     }
 
     #[test]
@@ -241,7 +265,9 @@ mod tests {
             Vec2::new(0.0, 1.0),
         ]);
         assert!(p.self_intersection().is_some());
-        let Obstacle::Polygon(sq) = square() else { unreachable!() };
+        let Obstacle::Polygon(sq) = square() else {
+            unreachable!()
+        };
         assert_eq!(sq.self_intersection(), None);
     }
 }

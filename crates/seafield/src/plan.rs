@@ -76,8 +76,10 @@ pub struct Plan {
     pub points: Vec<TrajectoryPoint>,
     /// Every escape from a stall, in order.
     pub escapes: Vec<Escape>,
-    /// The global guide used, when one was computed: the shortest safe polyline from the
-    /// start to the goal around the obstacles inflated by the safety distance.
+    /// The shortest safe polyline from the start to the goal around the obstacles
+    /// inflated by the safety distance (the global guide), when it was computed: the
+    /// planner computes it on a stall or with `follow_guide`;
+    /// [`crate::Planner::fill_guide`] adds it on demand.
     pub guide: Option<Vec<Vec2>>,
 }
 
@@ -88,6 +90,8 @@ impl Plan {
     }
     /// Length of the guide polyline, Nm, when a guide was computed.
     pub fn guide_length_nm(&self) -> Option<f64> {
-        self.guide.as_ref().map(|g| g.windows(2).map(|w| w[0].distance(w[1])).sum())
+        self.guide
+            .as_ref()
+            .map(|g| g.windows(2).map(|w| w[0].distance(w[1])).sum())
     }
 }

@@ -33,12 +33,14 @@ use std::collections::VecDeque;
 
 use crate::field::FieldParams;
 use crate::geometry::Vec2;
-use crate::guide::{GuidePath, shortest_safe_path};
+use crate::guide::{Guide, GuidePath};
 use crate::index::{ObstacleIndex, Primitive, Shape};
 use crate::model::{EscapeStrategy, Scenario, ValidationError};
 use crate::obstacle::Nearest;
 use crate::plan::{Escape, Outcome, Plan, TrajectoryPoint};
-use crate::units::{course_to_unit, distance_nm, normalize_course_deg, turn_deg, unit_to_course_deg};
+use crate::units::{
+    course_to_unit, distance_nm, normalize_course_deg, turn_deg, unit_to_course_deg,
+};
 
 /// Slack (Nm) kept above the safety distance when a step is checked, so that an
 /// independent check of the route never sees a value a rounding error below it.
@@ -47,8 +49,11 @@ const CLEARANCE_SLACK_NM: f64 = 1e-9;
 /// How many stall windows of points a withdrawal may cut.
 const HISTORY_WINDOWS: usize = 8;
 
+/// Escapes that may use a local guide before the global one takes over.
+const LOCAL_ESCAPES: usize = 100;
+
 /// Stall escapes allowed in one plan before it ends as stuck.
-const MAX_ESCAPES: usize = 25;
+const MAX_ESCAPES: usize = 200;
 
 /// A validated scenario, indexed and ready to plan.
 #[derive(Debug)]
@@ -66,6 +71,10 @@ pub struct Planner<'a> {
     reach_nm: f64,
     /// Steps without progress that make a stall.
     stall_window: usize,
+    /// The global guide's graph, built on first use: plain open-water routes never need it.
+    guide: std::sync::OnceLock<Guide>,
+    /// Radius of the local guide built at a stall, Nm.
+    local_radius_nm: f64,
 }
 
 impl<'a> Planner<'a> {
@@ -97,9 +106,12 @@ impl<'a> Planner<'a> {
             Some(d) => step_nm / (2.0 * (d.to_radians() / 2.0).sin()),
             None => 0.0,
         };
-        let reach_nm = cfg.detection_range_nm.max(cfg.safety_distance_nm + step_nm + 2.0 * orbit_radius_nm)
+        let reach_nm = cfg
+            .detection_range_nm
+            .max(cfg.safety_distance_nm + step_nm + 2.0 * orbit_radius_nm)
             + step_nm;
-        let stall_window = ((3.0 * cfg.detection_range_nm / step_nm).ceil() as usize).clamp(20, 400);
+        let stall_window =
+            ((3.0 * cfg.detection_range_nm / step_nm).ceil() as usize).clamp(20, 400);
         Ok(Planner {
             scenario,
             index: ObstacleIndex::new(&scenario.obstacles),
@@ -109,7 +121,54 @@ impl<'a> Planner<'a> {
             orbit_radius_nm,
             reach_nm,
             stall_window,
+            guide: std::sync::OnceLock::new(),
+            local_radius_nm: (6.0 * cfg.detection_range_nm + 4.0 * orbit_radius_nm).max(12.0),
         })
+    }
+
+    /// The guide over the obstacles within the local radius of `center`: cheap to build
+    /// among thousands of obstacles, and enough to get out of the trap at hand.
+    fn local_guide(&self, center: Vec2) -> Guide {
+        let mut prims = Vec::new();
+        self.index
+            .primitives_near(center, self.local_radius_nm, &mut prims);
+        let mut ids: Vec<usize> = prims.iter().map(|p| p.obstacle).collect();
+        ids.sort_unstable();
+        ids.dedup();
+        let obstacles: Vec<_> = ids
+            .iter()
+            .map(|&i| self.scenario.obstacles[i].clone())
+            .collect();
+        Guide::new(&obstacles, self.safety_nm())
+    }
+
+    fn guide(&self) -> &Guide {
+        self.guide
+            .get_or_init(|| Guide::new(&self.scenario.obstacles, self.safety_nm()))
+    }
+
+    /// The shortest safe path from the start to the goal (the global guide): the reference
+    /// for the length ratio, and the proof when the goal is unreachable. [`Planner::plan`]
+    /// computes it only when it needs it (a stall, or `follow_guide`); this computes it
+    /// on demand, reusing the guide's graph.
+    pub fn shortest_safe_path(&self) -> GuidePath {
+        let s = self.scenario;
+        self.guide().path(s.ship.position, s.goal.position)
+    }
+
+    /// Fills [`Plan::guide`] with the start-to-goal shortest safe path when the plan did
+    /// not compute it, so that reports and benchmarks can give the length ratio.
+    pub fn fill_guide(&self, plan: &mut Plan) {
+        if plan.guide.is_none() {
+            if let GuidePath::Path(p) = self.shortest_safe_path() {
+                plan.guide = Some(p);
+            }
+        }
+    }
+
+    /// How far ahead along a guide the ship's projection is looked for, Nm.
+    fn projection_window_nm(&self) -> f64 {
+        4.0 * self.step_nm + 2.0 * self.orbit_radius_nm + self.scenario.planner.detection_range_nm
     }
 
     /// Length of one step, V·dt, Nm.
@@ -128,7 +187,12 @@ impl<'a> Planner<'a> {
         let mut steps = self.steps();
         let points: Vec<TrajectoryPoint> = steps.by_ref().collect();
         let (outcome, escapes, guide) = steps.finish();
-        Plan { outcome, points, escapes, guide }
+        Plan {
+            outcome,
+            points,
+            escapes,
+            guide,
+        }
     }
 
     fn safety_nm(&self) -> f64 {
@@ -150,9 +214,19 @@ enum Mode {
     /// The potential field towards the goal.
     Field,
     /// Following a guide polyline towards the goal.
-    Guide { path: Vec<Vec2>, cum: Vec<f64>, progress_nm: f64 },
+    Guide {
+        path: Vec<Vec2>,
+        cum: Vec<f64>,
+        progress_nm: f64,
+        /// For a local guide: back to the field once this far from this point.
+        leave: Option<(Vec2, f64)>,
+    },
     /// Following the edge of the obstacle area.
-    Wall { side: f64, stall_goal_nm: f64, steps: usize },
+    Wall {
+        side: f64,
+        stall_goal_nm: f64,
+        steps: usize,
+    },
     /// A burst of random movement.
     Random { course_deg: f64, steps_left: usize },
 }
@@ -214,14 +288,9 @@ impl<'p, 'a> Steps<'p, 'a> {
             scratch: Vec::new(),
         };
         steps.pending.push_back(steps.point());
-        match shortest_safe_path(&s.obstacles, s.ship.position, s.goal.position, planner.safety_nm()) {
-            GuidePath::Path(path) => {
-                if s.planner.follow_guide {
-                    steps.mode = guide_mode(path.clone());
-                }
-                steps.guide = Some(path);
-            }
-            GuidePath::Unreachable { reason } => steps.outcome = Some(Outcome::Unreachable { reason }),
+        if s.planner.follow_guide && steps.reference() {
+            let path = steps.guide.clone().expect("reference() filled it");
+            steps.mode = guide_mode(path, None);
         }
         steps
     }
@@ -239,7 +308,11 @@ impl<'p, 'a> Steps<'p, 'a> {
     }
 
     fn point(&self) -> TrajectoryPoint {
-        TrajectoryPoint { t_s: self.t_s, position: self.position, course_deg: self.course_deg }
+        TrajectoryPoint {
+            t_s: self.t_s,
+            position: self.position,
+            course_deg: self.course_deg,
+        }
     }
 
     fn refresh_nearby(&mut self) {
@@ -252,7 +325,8 @@ impl<'p, 'a> Steps<'p, 'a> {
         n.center = self.position;
         n.valid_nm = margin;
         n.prims.clear();
-        p.index.primitives_near(self.position, p.reach_nm + margin, &mut n.prims);
+        p.index
+            .primitives_near(self.position, p.reach_nm + margin, &mut n.prims);
         n.prims.sort_by_key(|q| q.obstacle);
         n.loaded = true;
     }
@@ -290,23 +364,32 @@ impl<'p, 'a> Steps<'p, 'a> {
     /// True when segment `a`–`b` keeps the safety distance from all nearby primitives.
     fn segment_safe(&self, a: Vec2, b: Vec2) -> bool {
         let min = self.planner.safety_nm() + CLEARANCE_SLACK_NM;
-        self.nearby.prims.iter().all(|q| q.segment_clearance_nm(a, b) >= min)
+        self.nearby
+            .prims
+            .iter()
+            .all(|q| q.segment_clearance_nm(a, b) >= min)
     }
 
     /// True when the hardest-turn orbit through `p`, whose next chord has course
     /// `next_deg` and turns to `side` (+1 starboard, −1 port), keeps the safety distance.
     fn orbit_safe(&self, p: Vec2, next_deg: f64, side: f64) -> bool {
         let pl = self.planner;
-        let Some(turn) = pl.max_turn_deg else { return true };
+        let Some(turn) = pl.max_turn_deg else {
+            return true;
+        };
         let r = pl.orbit_radius_nm;
         let chord = course_to_unit(next_deg);
         // Centre on the turning side of the chord's perpendicular bisector.
         let left = chord.perp();
         let normal = if side > 0.0 { -left } else { left };
-        let center = p + chord * (pl.step_nm / 2.0) + normal * (r * (turn.to_radians() / 2.0).cos());
+        let center =
+            p + chord * (pl.step_nm / 2.0) + normal * (r * (turn.to_radians() / 2.0).cos());
         let inner = r * (turn.to_radians() / 2.0).cos();
         let min = pl.safety_nm() + CLEARANCE_SLACK_NM;
-        self.nearby.prims.iter().all(|q| annulus_distance(q, center, inner, r) >= min)
+        self.nearby
+            .prims
+            .iter()
+            .all(|q| annulus_distance(q, center, inner, r) >= min)
     }
 
     /// True when the state reached by a step on `course` keeps a safe orbit.
@@ -314,7 +397,8 @@ impl<'p, 'a> Steps<'p, 'a> {
         match self.planner.max_turn_deg {
             None => true,
             Some(turn) => {
-                self.orbit_safe(to, course_deg + turn, 1.0) || self.orbit_safe(to, course_deg - turn, -1.0)
+                self.orbit_safe(to, course_deg + turn, 1.0)
+                    || self.orbit_safe(to, course_deg - turn, -1.0)
             }
         }
     }
@@ -383,32 +467,67 @@ impl<'p, 'a> Steps<'p, 'a> {
         match self.mode.clone() {
             Mode::Field => {
                 let f = self.force(goal);
-                if f.norm() > 0.0 { unit_to_course_deg(f) } else { self.course_deg }
+                if f.norm() > 0.0 {
+                    unit_to_course_deg(f)
+                } else {
+                    self.course_deg
+                }
             }
-            Mode::Guide { path, cum, progress_nm } => {
-                let (s, _) = project_on_path(&path, &cum, self.position, progress_nm);
+            Mode::Guide {
+                path,
+                cum,
+                progress_nm,
+                ..
+            } => {
+                let (s, _) = project_on_path(
+                    &path,
+                    &cum,
+                    self.position,
+                    progress_nm,
+                    self.planner.projection_window_nm(),
+                );
                 let look = (2.0 * self.planner.step_nm).max(self.planner.orbit_radius_nm);
                 let carrot = point_at(&path, &cum, s + look);
                 if let Mode::Guide { progress_nm, .. } = &mut self.mode {
                     *progress_nm = s;
                 }
                 let d = carrot - self.position;
-                if d.norm() > 0.0 { unit_to_course_deg(d) } else { self.course_deg }
+                if d.norm() > 0.0 {
+                    unit_to_course_deg(d)
+                } else {
+                    self.course_deg
+                }
             }
             Mode::Wall { side, .. } => {
                 self.near_obstacles();
-                let nearest = self.scratch.iter().min_by(|a, b| a.clearance_nm.total_cmp(&b.clearance_nm)).copied();
-                match nearest.and_then(|n| (self.position - n.point).normalized().map(|dir| (n, dir))) {
+                let nearest = self
+                    .scratch
+                    .iter()
+                    .min_by(|a, b| a.clearance_nm.total_cmp(&b.clearance_nm))
+                    .copied();
+                match nearest
+                    .and_then(|n| (self.position - n.point).normalized().map(|dir| (n, dir)))
+                {
                     Some((n, away)) => {
                         let cfg = &self.planner.scenario.planner;
-                        let keep = cfg.safety_distance_nm + 0.5 * (cfg.detection_range_nm - cfg.safety_distance_nm);
-                        let along = if side > 0.0 { -away.perp() } else { away.perp() };
-                        let err = (n.clearance_nm - keep) / (cfg.detection_range_nm - cfg.safety_distance_nm);
+                        let keep = cfg.safety_distance_nm
+                            + 0.5 * (cfg.detection_range_nm - cfg.safety_distance_nm);
+                        let along = if side > 0.0 {
+                            -away.perp()
+                        } else {
+                            away.perp()
+                        };
+                        let err = (n.clearance_nm - keep)
+                            / (cfg.detection_range_nm - cfg.safety_distance_nm);
                         unit_to_course_deg(along - away * err.clamp(-1.0, 1.0))
                     }
                     None => {
                         let f = self.force(goal);
-                        if f.norm() > 0.0 { unit_to_course_deg(f) } else { self.course_deg }
+                        if f.norm() > 0.0 {
+                            unit_to_course_deg(f)
+                        } else {
+                            self.course_deg
+                        }
                     }
                 }
             }
@@ -421,9 +540,22 @@ impl<'p, 'a> Steps<'p, 'a> {
         let goal = self.planner.scenario.goal.position;
         let d = self.position.distance(goal);
         let progress = match &self.mode {
-            Mode::Guide { path, cum, progress_nm } => {
+            Mode::Guide {
+                path,
+                cum,
+                progress_nm,
+                ..
+            } => {
                 let total = *cum.last().unwrap_or(&0.0);
-                let remaining = total - project_on_path(path, cum, self.position, *progress_nm).0;
+                let remaining = total
+                    - project_on_path(
+                        path,
+                        cum,
+                        self.position,
+                        *progress_nm,
+                        self.planner.projection_window_nm(),
+                    )
+                    .0;
                 remaining.min(d)
             }
             _ => d,
@@ -440,57 +572,139 @@ impl<'p, 'a> Steps<'p, 'a> {
         let n = self.pending.len();
         let shuttling = self.since_progress >= K
             && n > K
-            && self.pending[n - 1].position.distance(self.pending[n - 1 - K].position) < 2.0 * self.planner.step_nm;
+            && self.pending[n - 1]
+                .position
+                .distance(self.pending[n - 1 - K].position)
+                < 2.0 * self.planner.step_nm;
         shuttling || self.since_progress >= self.planner.stall_window
     }
 
-    /// Starts an escape after a stall; returns false when there is none to start.
+    /// Makes sure the start-to-goal guide is known; false (and the outcome set to
+    /// unreachable) when there is no safe path at all.
+    fn reference(&mut self) -> bool {
+        if self.guide.is_some() {
+            return true;
+        }
+        match self.planner.shortest_safe_path() {
+            GuidePath::Path(path) => {
+                self.guide = Some(path);
+                true
+            }
+            GuidePath::Unreachable { reason } => {
+                self.outcome = Some(Outcome::Unreachable { reason });
+                false
+            }
+        }
+    }
+
+    /// Starts an escape after a stall; returns false (with the outcome set) when there is
+    /// none to start.
+    ///
+    /// First the guide answers whether any safe route is left: a *local* guide, over the
+    /// obstacles within [`Planner::local_radius_nm`] of the stall, unless an earlier
+    /// escape started near here or many have been needed, when the global guide over all
+    /// obstacles is used. No path among a subset of the obstacles proves that there is none
+    /// among all of them, so either answer of "unreachable" is final.
     fn escape(&mut self) -> bool {
         let pl = self.planner;
         let cfg = &pl.scenario.planner;
         let goal = pl.scenario.goal.position;
-        self.withdraw();
-        self.since_progress = 0;
-        self.best_goal_nm = f64::INFINITY;
-        let in_guide = matches!(self.mode, Mode::Guide { .. });
-        if in_guide || self.escapes.len() >= MAX_ESCAPES || cfg.escape == EscapeStrategy::None {
-            let reason = if in_guide {
-                "stalled while following the global guide (the turn-rate limit may be too tight for it)".to_string()
-            } else if cfg.escape == EscapeStrategy::None {
-                "the potential field stalled in a local minimum and escape = \"none\"".to_string()
+        let stall = self.position;
+        let r = pl.local_radius_nm;
+        let following = match &self.mode {
+            Mode::Guide { leave, .. } => Some(leave.is_some()),
+            _ => None,
+        };
+        if following == Some(false) {
+            self.outcome = Some(Outcome::Stuck {
+                reason: "stalled while following the global guide (the turn-rate limit may be too tight for it)"
+                    .into(),
+            });
+            return false;
+        }
+        let repeat = self.escapes.iter().any(|e| e.position.distance(stall) < r);
+        let global = repeat || following.is_some() || self.escapes.len() >= LOCAL_ESCAPES;
+        let local = (!global).then(|| pl.local_guide(stall));
+        let guide = local.as_ref().unwrap_or_else(|| pl.guide());
+        let path = match guide.path(stall, goal) {
+            GuidePath::Path(p) => p,
+            GuidePath::Unreachable { reason } => {
+                self.outcome = Some(Outcome::Unreachable { reason });
+                return false;
+            }
+        };
+        if self.escapes.len() >= MAX_ESCAPES || cfg.escape == EscapeStrategy::None {
+            let reason = if cfg.escape == EscapeStrategy::None {
+                "the potential field stalled in a local minimum and escape = \"none\" (a safe route exists)".to_string()
             } else {
-                format!("still no progress after {MAX_ESCAPES} escapes with strategy \"{}\"", cfg.escape.name())
+                format!(
+                    "still no progress after {MAX_ESCAPES} escapes with strategy \"{}\"",
+                    cfg.escape.name()
+                )
             };
             self.outcome = Some(Outcome::Stuck { reason });
             return false;
         }
-        self.escapes.push(Escape { step: self.step, position: self.position, strategy: cfg.escape });
+        self.withdraw(&path, local.is_some().then_some((stall, r / 2.0)));
+        self.since_progress = 0;
+        self.best_goal_nm = f64::INFINITY;
+        self.escapes.push(Escape {
+            step: self.step,
+            position: self.position,
+            strategy: cfg.escape,
+        });
         self.mode = match cfg.escape {
             EscapeStrategy::Guide | EscapeStrategy::None => {
-                match shortest_safe_path(&pl.scenario.obstacles, self.position, goal, pl.safety_nm()) {
-                    GuidePath::Path(path) => guide_mode(path),
-                    GuidePath::Unreachable { reason } => {
-                        self.outcome = Some(Outcome::Unreachable { reason });
-                        return false;
+                let path = if self.position == stall {
+                    path
+                } else {
+                    match guide.path(self.position, goal) {
+                        GuidePath::Path(p) => p,
+                        GuidePath::Unreachable { reason } => {
+                            // Reachable from the stall point but not from a point of a safe
+                            // route to it: only the guide's margins can do that.
+                            self.outcome = Some(Outcome::Stuck {
+                                reason: format!(
+                                    "the guide found no path from the withdrawal point: {reason}"
+                                ),
+                            });
+                            return false;
+                        }
                     }
-                }
+                };
+                guide_mode(path, local.is_some().then_some((stall, r / 2.0)))
             }
             EscapeStrategy::WallFollow => {
                 self.near_obstacles();
                 let to_goal = goal - self.position;
-                let side = match self.scratch.iter().min_by(|a, b| a.clearance_nm.total_cmp(&b.clearance_nm)) {
+                let side = match self
+                    .scratch
+                    .iter()
+                    .min_by(|a, b| a.clearance_nm.total_cmp(&b.clearance_nm))
+                {
                     Some(n) => {
                         let away = self.position - n.point;
                         // Keep the wall on the side that sets off towards the goal first.
-                        if (-away.perp()).dot(to_goal) >= 0.0 { 1.0 } else { -1.0 }
+                        if (-away.perp()).dot(to_goal) >= 0.0 {
+                            1.0
+                        } else {
+                            -1.0
+                        }
                     }
                     None => 1.0,
                 };
-                Mode::Wall { side, stall_goal_nm: to_goal.norm(), steps: 0 }
+                Mode::Wall {
+                    side,
+                    stall_goal_nm: to_goal.norm(),
+                    steps: 0,
+                }
             }
             EscapeStrategy::Random => {
                 let c = self.next_random() * 360.0;
-                Mode::Random { course_deg: c, steps_left: pl.stall_window }
+                Mode::Random {
+                    course_deg: c,
+                    steps_left: pl.stall_window,
+                }
             }
         };
         true
@@ -500,11 +714,19 @@ impl<'p, 'a> Steps<'p, 'a> {
     fn end_escape_if_done(&mut self) {
         let goal = self.planner.scenario.goal.position;
         let done = match &mut self.mode {
+            Mode::Guide {
+                leave: Some((c, r)),
+                ..
+            } => self.position.distance(*c) > *r,
             Mode::Random { steps_left, .. } => {
                 *steps_left = steps_left.saturating_sub(1);
                 *steps_left == 0
             }
-            Mode::Wall { stall_goal_nm, steps, .. } => {
+            Mode::Wall {
+                stall_goal_nm,
+                steps,
+                ..
+            } => {
                 *steps += 1;
                 let closer = self.position.distance(goal) < *stall_goal_nm - self.planner.step_nm;
                 let long = *steps > 20 * self.planner.stall_window;
@@ -526,48 +748,45 @@ impl<'p, 'a> Steps<'p, 'a> {
         }
     }
 
-    /// Cuts the steps taken since the last progress out of the route and puts the ship
-    /// back there: the paper's withdrawal "to a position that excludes the entry into the
+    /// Cuts the dead end before a stall out of the route and puts the ship back at the
+    /// start of it: the paper's withdrawal "to a position that excludes the entry into the
     /// area of obstacles", so a stall leaves no dead end in the returned route.
     ///
-    /// The point to go back to is the pending one from which the route looks shortest:
-    /// the steps sailed to it plus the cheapest join onto the start-to-goal guide (a
-    /// straight line to one of its vertices, then along it). Without a guide it is the
-    /// point of best progress.
-    fn withdraw(&mut self) {
+    /// The point to go back to is the pending one (within `within` of the stall point, when
+    /// given) from which the route looks shortest: the steps sailed to it plus the cheapest
+    /// join onto `guide`, the safe path from the stall point (a straight line to one of its
+    /// vertices, then along it).
+    fn withdraw(&mut self, guide: &[Vec2], within: Option<(Vec2, f64)>) {
+        if guide.len() < 2 {
+            return;
+        }
         let front = self.step + 1 - self.pending.len();
-        let keep = match &self.guide {
-            Some(guide) if guide.len() >= 2 => {
-                let mut remaining = vec![0.0; guide.len()];
-                for j in (0..guide.len() - 1).rev() {
-                    remaining[j] = remaining[j + 1] + guide[j].distance(guide[j + 1]);
-                }
-                let step_nm = self.planner.step_nm;
-                let cost = |i: usize, p: Vec2| {
-                    let join = guide
-                        .iter()
-                        .zip(&remaining)
-                        .map(|(g, r)| p.distance(*g) + r)
-                        .fold(f64::INFINITY, f64::min);
-                    (front + i) as f64 * step_nm + join
-                };
-                let mut best = (self.pending.len() - 1, f64::INFINITY);
-                for (i, q) in self.pending.iter().enumerate() {
-                    let c = cost(i, q.position);
-                    if c < best.1 - 1e-9 {
-                        best = (i, c);
-                    }
-                }
-                best.0
+        let mut remaining = vec![0.0; guide.len()];
+        for j in (0..guide.len() - 1).rev() {
+            remaining[j] = remaining[j + 1] + guide[j].distance(guide[j + 1]);
+        }
+        let step_nm = self.planner.step_nm;
+        let mut keep = (self.pending.len() - 1, f64::INFINITY);
+        for (i, q) in self.pending.iter().enumerate() {
+            if within.is_some_and(|(c, r)| q.position.distance(c) > r) {
+                continue;
             }
-            _ if self.best_step >= front => self.best_step - front,
-            _ => return,
-        };
+            let join = guide
+                .iter()
+                .zip(&remaining)
+                .map(|(g, r)| q.position.distance(*g) + r)
+                .fold(f64::INFINITY, f64::min);
+            let cost = (front + i) as f64 * step_nm + join;
+            if cost < keep.1 - 1e-9 {
+                keep = (i, cost);
+            }
+        }
+        let keep = keep.0;
         if keep + 1 >= self.pending.len() {
             return;
         }
         self.pending.truncate(keep + 1);
-        let back = *self.pending.back().expect("the best point is pending");
+        let back = *self.pending.back().expect("the kept point is pending");
         self.position = back.position;
         self.course_deg = back.course_deg;
         self.t_s = back.t_s;
@@ -595,7 +814,9 @@ impl<'p, 'a> Steps<'p, 'a> {
         let to_goal = goal - self.position;
         if to_goal.norm() <= pl.step_nm {
             let c = unit_to_course_deg(to_goal);
-            let turn_ok = pl.max_turn_deg.is_none_or(|t| turn_deg(self.course_deg, c).abs() <= t);
+            let turn_ok = pl
+                .max_turn_deg
+                .is_none_or(|t| turn_deg(self.course_deg, c).abs() <= t);
             if turn_ok && self.segment_safe(self.position, goal) {
                 self.t_s += s.planner.time_step_s * to_goal.norm() / pl.step_nm;
                 self.take(goal, c);
@@ -634,7 +855,9 @@ impl Iterator for Steps<'_, '_> {
     type Item = TrajectoryPoint;
     fn next(&mut self) -> Option<TrajectoryPoint> {
         loop {
-            if self.outcome.is_some() || self.pending.len() > HISTORY_WINDOWS * self.planner.stall_window + 1 {
+            if self.outcome.is_some()
+                || self.pending.len() > HISTORY_WINDOWS * self.planner.stall_window + 1
+            {
                 return self.pending.pop_front();
             }
             self.advance();
@@ -642,7 +865,7 @@ impl Iterator for Steps<'_, '_> {
     }
 }
 
-fn guide_mode(path: Vec<Vec2>) -> Mode {
+fn guide_mode(path: Vec<Vec2>, leave: Option<(Vec2, f64)>) -> Mode {
     let mut cum = Vec::with_capacity(path.len());
     let mut acc = 0.0;
     cum.push(0.0);
@@ -650,12 +873,24 @@ fn guide_mode(path: Vec<Vec2>) -> Mode {
         acc += w[0].distance(w[1]);
         cum.push(acc);
     }
-    Mode::Guide { path, cum, progress_nm: 0.0 }
+    Mode::Guide {
+        path,
+        cum,
+        progress_nm: 0.0,
+        leave,
+    }
 }
 
-/// Arc length of the point of `path` nearest to `p`, searching forward from `from_nm`
-/// (never backwards, so a path that doubles back is followed in order).
-fn project_on_path(path: &[Vec2], cum: &[f64], p: Vec2, from_nm: f64) -> (f64, f64) {
+/// Arc length of the point of `path` nearest to `p`, searching forward from `from_nm` and
+/// at most `window_nm` beyond it (never backwards, so a path that doubles back is followed
+/// in order).
+fn project_on_path(
+    path: &[Vec2],
+    cum: &[f64],
+    p: Vec2,
+    from_nm: f64,
+    window_nm: f64,
+) -> (f64, f64) {
     let mut best = (from_nm, f64::INFINITY);
     let start = cum.partition_point(|&c| c <= from_nm).saturating_sub(1);
     for i in start..path.len().saturating_sub(1) {
@@ -666,8 +901,8 @@ fn project_on_path(path: &[Vec2], cum: &[f64], p: Vec2, from_nm: f64) -> (f64, f
         if d < best.1 {
             best = (s, d);
         }
-        // Far past the ship along the path: stop looking.
-        if cum[i] > from_nm + 10.0 && d > best.1 + 10.0 {
+        // The ship moves one step at a time, so its projection cannot jump far ahead.
+        if cum[i] > from_nm + window_nm {
             break;
         }
     }
@@ -680,16 +915,26 @@ fn point_at(path: &[Vec2], cum: &[f64], s_nm: f64) -> Vec2 {
     if path.len() < 2 || s_nm >= total {
         return *path.last().unwrap_or(&Vec2::ZERO);
     }
-    let i = cum.partition_point(|&c| c <= s_nm).saturating_sub(1).min(path.len() - 2);
+    let i = cum
+        .partition_point(|&c| c <= s_nm)
+        .saturating_sub(1)
+        .min(path.len() - 2);
     let len = cum[i + 1] - cum[i];
-    let t = if len > 0.0 { (s_nm - cum[i]) / len } else { 0.0 };
+    let t = if len > 0.0 {
+        (s_nm - cum[i]) / len
+    } else {
+        0.0
+    };
     path[i] + (path[i + 1] - path[i]) * t
 }
 
 /// Distance from a primitive to the annulus `inner <= |x − center| <= outer`, Nm.
 fn annulus_distance(q: &Primitive, center: Vec2, inner: f64, outer: f64) -> f64 {
     let (dmin, dmax, shrink) = match q.shape {
-        Shape::Circle { center: c, radius_nm } => {
+        Shape::Circle {
+            center: c,
+            radius_nm,
+        } => {
             let d = c.distance(center);
             (d, d, radius_nm)
         }
@@ -717,8 +962,16 @@ mod tests {
     fn scenario(obstacles: Vec<Obstacle>) -> Scenario {
         Scenario {
             name: None,
-            ship: Ship { position: Vec2::ZERO, course_deg: 0.0, speed_kn: 10.0, max_turn_rate_deg_per_min: None },
-            goal: Goal { position: Vec2::new(0.0, 12.0), radius_nm: 0.2 },
+            ship: Ship {
+                position: Vec2::ZERO,
+                course_deg: 0.0,
+                speed_kn: 10.0,
+                max_turn_rate_deg_per_min: None,
+            },
+            goal: Goal {
+                position: Vec2::new(0.0, 12.0),
+                radius_nm: 0.2,
+            },
             obstacles,
             vessels: vec![],
             planner: PlannerConfig::default(),
@@ -742,12 +995,22 @@ mod tests {
     fn first_point_is_the_start_at_t0() {
         let s = scenario(vec![]);
         let p = plan(&s).unwrap();
-        assert_eq!(p.points[0], TrajectoryPoint { t_s: 0.0, position: Vec2::ZERO, course_deg: 0.0 });
+        assert_eq!(
+            p.points[0],
+            TrajectoryPoint {
+                t_s: 0.0,
+                position: Vec2::ZERO,
+                course_deg: 0.0
+            }
+        );
     }
 
     #[test]
     fn circle_on_the_track_is_passed_at_the_safety_distance() {
-        let s = scenario(vec![Obstacle::Circle(Circle { center: Vec2::new(0.1, 6.0), radius_nm: 0.5 })]);
+        let s = scenario(vec![Obstacle::Circle(Circle {
+            center: Vec2::new(0.1, 6.0),
+            radius_nm: 0.5,
+        })]);
         let p = plan(&s).unwrap();
         assert!(p.outcome.is_reached(), "{:?}", p.outcome);
         let m = crate::metrics::evaluate(&p.points, &s.obstacles);
@@ -757,17 +1020,38 @@ mod tests {
 
     #[test]
     fn annulus_distance_of_circles_and_edges() {
-        let c = Primitive { obstacle: 0, shape: Shape::Circle { center: Vec2::new(5.0, 0.0), radius_nm: 0.5 } };
+        let c = Primitive {
+            obstacle: 0,
+            shape: Shape::Circle {
+                center: Vec2::new(5.0, 0.0),
+                radius_nm: 0.5,
+            },
+        };
         assert!((annulus_distance(&c, Vec2::ZERO, 1.0, 2.0) - 2.5).abs() < 1e-12);
-        let inside = Primitive { obstacle: 0, shape: Shape::Circle { center: Vec2::ZERO, radius_nm: 0.2 } };
+        let inside = Primitive {
+            obstacle: 0,
+            shape: Shape::Circle {
+                center: Vec2::ZERO,
+                radius_nm: 0.2,
+            },
+        };
         assert!((annulus_distance(&inside, Vec2::ZERO, 1.0, 2.0) - 0.8).abs() < 1e-12);
-        let e = Primitive { obstacle: 0, shape: Shape::Edge { a: Vec2::new(-3.0, 1.5), b: Vec2::new(3.0, 1.5) } };
+        let e = Primitive {
+            obstacle: 0,
+            shape: Shape::Edge {
+                a: Vec2::new(-3.0, 1.5),
+                b: Vec2::new(3.0, 1.5),
+            },
+        };
         assert_eq!(annulus_distance(&e, Vec2::ZERO, 1.0, 2.0), 0.0);
     }
 
     #[test]
     fn turn_rate_limit_holds_at_every_step() {
-        let mut s = scenario(vec![Obstacle::Circle(Circle { center: Vec2::new(0.0, 6.0), radius_nm: 0.5 })]);
+        let mut s = scenario(vec![Obstacle::Circle(Circle {
+            center: Vec2::new(0.0, 6.0),
+            radius_nm: 0.5,
+        })]);
         s.ship.course_deg = 180.0;
         s.ship.max_turn_rate_deg_per_min = Some(20.0);
         let p = plan(&s).unwrap();

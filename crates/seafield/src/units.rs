@@ -75,10 +75,18 @@ mod tests {
 
     #[test]
     fn cardinal_courses_map_to_east_north_axes() {
-        let cases = [(0.0, 0.0, 1.0), (90.0, 1.0, 0.0), (180.0, 0.0, -1.0), (270.0, -1.0, 0.0)];
+        let cases = [
+            (0.0, 0.0, 1.0),
+            (90.0, 1.0, 0.0),
+            (180.0, 0.0, -1.0),
+            (270.0, -1.0, 0.0),
+        ];
         for (c, x, y) in cases {
             let u = course_to_unit(c);
-            assert!((u.x - x).abs() < 1e-12 && (u.y - y).abs() < 1e-12, "course {c}: {u:?}");
+            assert!(
+                (u.x - x).abs() < 1e-12 && (u.y - y).abs() < 1e-12,
+                "course {c}: {u:?}"
+            );
         }
     }
 

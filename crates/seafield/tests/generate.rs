@@ -79,7 +79,7 @@ fn a_finer_grid_never_contradicts() {
     let mut decided = 0;
     let mut total = 0;
     for category in Category::ALL {
-        for seed in (0..SEEDS).step_by(3) {
+        for seed in 0..SEEDS {
             let g = generate(category, seed);
             let fine = feasibility_by_grid(&g.scenario, 0.05);
             assert_ne!(fine, Some(opposite(g.feasibility)), "{category} #{seed}");
@@ -280,6 +280,21 @@ fn a_gap_of_exactly_twice_the_safety_distance_is_undecided() {
     // The one safe line through the slot is thinner than any cell: neither proof holds.
     let s = harbour(2.0 * PlannerConfig::default().safety_distance_nm, 0.0);
     assert_eq!(feasibility_by_grid(&s, 0.1), None);
+}
+
+/// Coarse grids are undecided more often but never wrong: a slot a hair wider than twice
+/// the safety distance is never called infeasible, one a hair narrower never feasible.
+#[test]
+fn coarse_grids_are_never_wrong() {
+    let two_s = 2.0 * PlannerConfig::default().safety_distance_nm;
+    for cell in [0.1, 0.17, 0.3, 0.5] {
+        for deg in [0.0, 10.0, 45.0, 71.0] {
+            let wide = feasibility_by_grid(&harbour(two_s + 0.05, deg), cell);
+            assert_ne!(wide, Some(Feasibility::Infeasible), "cell {cell}, {deg}°");
+            let narrow = feasibility_by_grid(&harbour(two_s - 0.05, deg), cell);
+            assert_ne!(narrow, Some(Feasibility::Feasible), "cell {cell}, {deg}°");
+        }
+    }
 }
 
 #[test]

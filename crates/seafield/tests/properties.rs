@@ -15,7 +15,11 @@ fn geo_clearance(o: &Obstacle, a: Vec2, b: Vec2) -> f64 {
             (Euclidean.distance(&line, &center) - c.radius_nm).max(0.0)
         }
         Obstacle::Polygon(p) => {
-            let ring: LineString = p.vertices().iter().map(|v| coord! { x: v.x, y: v.y }).collect();
+            let ring: LineString = p
+                .vertices()
+                .iter()
+                .map(|v| coord! { x: v.x, y: v.y })
+                .collect();
             Euclidean.distance(&line, &GeoPolygon::new(ring, vec![]))
         }
     }

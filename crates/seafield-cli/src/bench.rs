@@ -1,0 +1,1001 @@
+//! `seafield bench`: plans many scenarios in parallel and checks every result against a
+//! ground truth and an independent safety check.
+
+use std::collections::BTreeMap;
+use std::fs;
+use std::io::{self, IsTerminal, Write};
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use anyhow::{Context, Result, anyhow, bail};
+use clap::Args;
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
+use rayon::prelude::*;
+use seafield::generate::{Category, Feasibility, feasibility_by_grid};
+use seafield::{Obstacle, Plan, Scenario, TrajectoryPoint};
+use serde::Serialize;
+
+use crate::generate::{CATEGORIES_HELP, category, generated};
+use crate::{identity, say, shown};
+
+/// Cell side, Nm, of the grid that decides the ground truth of a file whose name does not
+/// give it.
+const TRUTH_CELL_NM: f64 = 0.05;
+
+/// A route point may come this much below the safety distance (rounding) before the
+/// independent check counts a violation, Nm.
+const SAFETY_TOLERANCE_NM: f64 = 1e-9;
+
+/// Scenarios planned between two evaluation passes: bounds the plans held in memory.
+const CHUNK: usize = 512;
+
+/// Failing cases listed in the text output, per kind.
+const LISTED: usize = 10;
+
+const BENCH_LONG_ABOUT: &str = "\
+Plans many scenarios in parallel and checks every result: against the ground truth of
+whether a safe route exists, and with an independent safety check of the route.
+
+The scenarios are every .toml and .json file under PATH (a directory, searched
+recursively, or one file), or N generated ones (--random N, as 'seafield generate' makes
+them, without writing files). A file's category is its name's prefix before a final
+'-<number>' (u-trap-12.toml: u-trap), or else the name of its folder; its ground truth is
+the '(feasible)' or '(infeasible)' at the end of its scenario name, as 'seafield generate'
+writes it, or else a proof on a grid of 0.05 Nm cells (which may be undecided: 'unknown').
+Every file is read and validated before planning starts.
+
+Each scenario is planned on its own (seafield plan's planner), timed around the planning
+alone. The route is then measured, and checked by brute force: for every segment of the
+route the smallest clearance to every obstacle must be at least the safety distance (less
+1e-9 Nm for rounding); a segment below it is a safety violation.
+
+Prints a table on stdout, one row per category and a total; a progress bar on stderr when
+stderr is a terminal.";
+
+const BENCH_AFTER_HELP: &str = "\
+Columns:
+  scenarios     scenarios of the category
+  feasible      scenarios with a safe route (ground truth)
+  reached       feasible ones whose plan reached the goal, and their share of feasible
+  violations    routes with a segment closer to an obstacle than the safety distance
+                (independent check; must be 0)
+  unreachable   infeasible ones the planner reported 'unreachable', of all infeasible
+  wrong claims  infeasible ones whose plan claims 'reached' (must be 0)
+  missed        feasible ones not reached, with their statuses (stuck, step_limit,
+                unreachable)
+  unknown       scenarios whose ground truth the grid could not decide (shown only when
+                there are any; they count in no other check)
+  ratio mean, ratio worst
+                (route length + distance left to the goal) / shortest safe length, over
+                the reached ones
+  turn mean, turn worst
+                largest course change between consecutive steps, degrees, over the
+                reached ones
+  ms/plan       mean planning time per scenario, milliseconds
+Then the throughput: scenarios / wall time of the planning alone (without generating,
+reading, measuring and checking), for the whole run and per thread; then the failing
+scenarios, up to 10 of each kind, with how to get each one back.
+
+--json FILE writes all of it: the settings, the throughput, the aggregates per category
+and in total (the columns above), and one row per scenario (category, index and seed or
+file, name, feasibility and where it came from, status, reason, steps, length_nm,
+length_ratio, min_clearance_nm, checked_min_clearance_nm, safety_violation,
+max_course_change_deg, escapes, plan_time_us, failure).
+
+Exit codes:
+  0   no safety violation, no wrong claim, and every feasible scenario reached
+  1   otherwise; one line on stderr sums up the failures (the table and --json are
+      still written)
+  2   invalid arguments, no scenarios, a file that is not a valid scenario (named), or
+      a --json FILE that cannot be written
+
+Examples:
+  seafield bench --random 2000 --seed 1
+  seafield bench scenarios --json bench.json --threads 4
+  seafield bench --random 500 --category u-trap";
+
+/// Arguments of `seafield bench`.
+#[derive(Args, Debug)]
+#[command(long_about = BENCH_LONG_ABOUT, after_help = format!("{CATEGORIES_HELP}\n\n{BENCH_AFTER_HELP}"))]
+#[command(group = clap::ArgGroup::new("source").required(true).args(["path", "random"]))]
+pub struct BenchArgs {
+    /// Directory of scenario files (.toml, .json; searched recursively), or one file
+    #[arg(value_name = "PATH")]
+    pub path: Option<PathBuf>,
+    /// Plan N generated scenarios instead (all five categories in turn, or --category)
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub random: Option<u64>,
+    /// Seed of the generated scenarios (with --random)
+    #[arg(long, value_name = "S", requires = "random", default_value_t = 1)]
+    pub seed: u64,
+    /// Only scenarios of this category (with --random: one of the five below)
+    #[arg(long, value_name = "NAME")]
+    pub category: Option<String>,
+    /// Also write everything, with one row per scenario, as JSON to this file
+    #[arg(long, value_name = "FILE")]
+    pub json: Option<PathBuf>,
+    /// Number of threads [default: all cores]
+    #[arg(long, value_name = "T", value_parser = clap::value_parser!(u16).range(1..))]
+    pub threads: Option<u16>,
+}
+
+/// Where a scenario came from.
+#[derive(Debug, Clone)]
+enum Origin {
+    Generated { index: u64, seed: u64 },
+    File(PathBuf),
+}
+
+/// Where the ground truth came from.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+enum TruthSource {
+    /// The generator's proof.
+    Generator,
+    /// The scenario's name, as `seafield generate` writes it.
+    Name,
+    /// A grid proof here.
+    Grid,
+    /// The grid could not decide.
+    Unknown,
+}
+
+/// One scenario to plan.
+struct Case {
+    origin: Origin,
+    category: String,
+    truth: Option<Feasibility>,
+    truth_source: TruthSource,
+    scenario: Scenario,
+}
+
+/// What went wrong with one scenario.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+enum Failure {
+    SafetyViolation,
+    WrongClaim,
+    NotReached,
+}
+
+/// One scenario's result.
+#[derive(Debug, Serialize)]
+struct Row {
+    category: String,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    index: Option<u64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    seed: Option<u64>,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    file: Option<String>,
+    name: Option<String>,
+    /// `feasible`, `infeasible`, or `null` when unknown.
+    feasibility: Option<&'static str>,
+    truth_source: TruthSource,
+    status: &'static str,
+    reason: Option<String>,
+    steps: usize,
+    length_nm: f64,
+    length_ratio: Option<f64>,
+    /// From `seafield::metrics::evaluate`.
+    min_clearance_nm: Option<f64>,
+    /// From the brute-force check.
+    checked_min_clearance_nm: Option<f64>,
+    safety_violation: bool,
+    max_course_change_deg: f64,
+    escapes: usize,
+    plan_time_us: f64,
+    failure: Option<Failure>,
+}
+
+/// The figures of a category, or of all.
+#[derive(Debug, Default, Serialize)]
+struct Aggregate {
+    category: String,
+    scenarios: usize,
+    feasible: usize,
+    infeasible: usize,
+    unknown: usize,
+    /// Feasible and reached.
+    reached: usize,
+    /// `reached` as a percentage of `feasible`.
+    reached_pct: Option<f64>,
+    safety_violations: usize,
+    /// Infeasible and reported `unreachable`.
+    unreachable_reported: usize,
+    /// Infeasible and `reached`.
+    wrong_claims: usize,
+    /// Feasible and not reached.
+    not_reached_feasible: usize,
+    /// Their statuses.
+    not_reached_statuses: BTreeMap<&'static str, usize>,
+    /// Unknown ground truth and reached.
+    unknown_reached: usize,
+    length_ratio_mean: Option<f64>,
+    length_ratio_worst: Option<f64>,
+    max_course_change_mean_deg: Option<f64>,
+    max_course_change_worst_deg: Option<f64>,
+    plan_time_mean_ms: Option<f64>,
+}
+
+/// The whole run, as `--json` writes it.
+#[derive(Debug, Serialize)]
+struct Summary<'a> {
+    source: Source,
+    category_filter: Option<&'a str>,
+    threads: usize,
+    scenarios: usize,
+    planning_wall_s: f64,
+    plans_per_s: f64,
+    plans_per_s_per_thread: f64,
+    safety_tolerance_nm: f64,
+    truth_cell_nm: f64,
+    passed: bool,
+    total: &'a Aggregate,
+    categories: &'a [Aggregate],
+    rows: &'a [Row],
+}
+
+#[derive(Debug, Serialize)]
+#[serde(untagged)]
+enum Source {
+    Random { random: u64, seed: u64 },
+    Path { path: String },
+}
+
+/// True for a name ending in `.toml` or `.json` (any case) that is not hidden.
+pub fn is_scenario_file_name(p: &Path) -> bool {
+    let hidden = p
+        .file_name()
+        .and_then(|n| n.to_str())
+        .is_some_and(|n| n.starts_with('.'));
+    let ext = p
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    !hidden && matches!(ext.as_deref(), Some("toml" | "json"))
+}
+
+/// Runs `seafield bench`.
+pub fn bench_command(args: &BenchArgs) -> Result<u8> {
+    let threads = match args.threads {
+        Some(t) => usize::from(t),
+        None => std::thread::available_parallelism().map_or(1, |n| n.get()),
+    };
+    let random_category = match (&args.category, args.random) {
+        (Some(name), Some(_)) => Some(category(name)?),
+        _ => None,
+    };
+    if let Some(p) = &args.json {
+        seafield_io::check_writable(p)?;
+    }
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(threads)
+        .build()
+        .context("cannot start the threads")?;
+
+    let cases = pool.install(|| match (&args.path, args.random) {
+        (_, Some(n)) => Ok(random_cases(n, args.seed, random_category)),
+        (Some(path), None) => file_cases(path, args.json.as_deref(), args.category.as_deref()),
+        (None, None) => bail!("give a PATH of scenario files or --random N"),
+    })?;
+    if cases.is_empty() {
+        bail!("no scenarios to plan");
+    }
+
+    let progress = if io::stderr().is_terminal() {
+        let pb =
+            ProgressBar::with_draw_target(Some(cases.len() as u64), ProgressDrawTarget::stderr());
+        if let Ok(style) =
+            ProgressStyle::with_template("planning {bar:40} {pos}/{len} [{elapsed}, eta {eta}]")
+        {
+            pb.set_style(style);
+        }
+        pb
+    } else {
+        ProgressBar::hidden()
+    };
+    let mut rows = Vec::with_capacity(cases.len());
+    let mut wall = Duration::ZERO;
+    for chunk in cases.chunks(CHUNK) {
+        let start = Instant::now();
+        let plans: Vec<(Result<Plan, seafield::ValidationError>, Duration)> = pool.install(|| {
+            chunk
+                .par_iter()
+                .map(|c| {
+                    let t = Instant::now();
+                    let plan = seafield::plan(&c.scenario);
+                    let elapsed = t.elapsed();
+                    progress.inc(1);
+                    (plan, elapsed)
+                })
+                .collect()
+        });
+        wall += start.elapsed();
+        let evaluated: Vec<Result<Row>> = pool.install(|| {
+            chunk
+                .par_iter()
+                .zip(plans)
+                .map(|(c, (plan, time))| {
+                    let invalid = |e: seafield::ValidationError| anyhow!("{}: {e}", c.origin_text());
+                    let mut plan = plan.map_err(invalid)?;
+                    // The plan computes the shortest safe path only when it needs it; the
+                    // length ratio needs it always (untimed).
+                    seafield::Planner::new(&c.scenario)
+                        .map_err(invalid)?
+                        .fill_guide(&mut plan);
+                    Ok(evaluate(c, &plan, time))
+                })
+                .collect()
+        });
+        for r in evaluated {
+            rows.push(r?);
+        }
+    }
+    progress.finish_and_clear();
+
+    let mut categories = group(&rows);
+    let total = aggregate("total", rows.iter());
+    let secs = wall.as_secs_f64();
+    let plans_per_s = if secs > 0.0 {
+        rows.len() as f64 / secs
+    } else {
+        f64::INFINITY
+    };
+    let passed =
+        total.safety_violations == 0 && total.wrong_claims == 0 && total.not_reached_feasible == 0;
+
+    let mut out = table(&categories, &total);
+    out += &format!(
+        "\nplanning: {} scenarios in {:.3} s on {threads} thread{}: {} plans/s ({} per thread)\n",
+        rows.len(),
+        secs,
+        if threads == 1 { "" } else { "s" },
+        rate(plans_per_s),
+        rate(plans_per_s / threads as f64),
+    );
+    out += &failures(&rows);
+    let _ = io::stdout().lock().write_all(out.as_bytes());
+
+    if let Some(p) = &args.json {
+        let source = match (args.random, &args.path) {
+            (Some(n), _) => Source::Random {
+                random: n,
+                seed: args.seed,
+            },
+            (None, path) => Source::Path {
+                path: path.as_deref().map(shown).unwrap_or_default(),
+            },
+        };
+        // Infinite throughput (no measurable time) would be null; keep it a number.
+        let finite = |v: f64| if v.is_finite() { v } else { f64::MAX };
+        categories.sort_by_key(|a| category_order(&a.category));
+        let summary = Summary {
+            source,
+            category_filter: args.category.as_deref(),
+            threads,
+            scenarios: rows.len(),
+            planning_wall_s: secs,
+            plans_per_s: finite(plans_per_s),
+            plans_per_s_per_thread: finite(plans_per_s / threads as f64),
+            safety_tolerance_nm: SAFETY_TOLERANCE_NM,
+            truth_cell_nm: TRUTH_CELL_NM,
+            passed,
+            total: &total,
+            categories: &categories,
+            rows: &rows,
+        };
+        seafield_io::write_atomic(p, |w| {
+            serde_json::to_writer_pretty(&mut *w, &summary)?;
+            w.write_all(b"\n")
+        })?;
+    }
+
+    if passed {
+        return Ok(0);
+    }
+    let mut parts = Vec::new();
+    if total.not_reached_feasible > 0 {
+        parts.push(format!(
+            "{} of {} feasible scenarios not reached ({})",
+            total.not_reached_feasible,
+            total.feasible,
+            statuses(&total.not_reached_statuses)
+        ));
+    }
+    parts.push(count(
+        total.safety_violations,
+        "safety violation",
+        "safety violations",
+    ));
+    parts.push(count(total.wrong_claims, "wrong claim", "wrong claims"));
+    say(&format!("bench failed: {}", parts.join(", ")));
+    Ok(1)
+}
+
+impl Case {
+    /// The scenario for messages: its file, or its category and seed.
+    fn origin_text(&self) -> String {
+        match &self.origin {
+            Origin::File(p) => shown(p),
+            Origin::Generated { index, seed } => {
+                format!("generated scenario {index} ({} #{seed})", self.category)
+            }
+        }
+    }
+}
+
+fn count(n: usize, one: &str, many: &str) -> String {
+    format!("{n} {}", if n == 1 { one } else { many })
+}
+
+/// A rate with about four significant digits.
+fn rate(v: f64) -> String {
+    if !v.is_finite() {
+        "inf".into()
+    } else if v >= 100.0 {
+        format!("{v:.0}")
+    } else {
+        format!("{v:.1}")
+    }
+}
+
+fn random_cases(n: u64, seed: u64, category: Option<Category>) -> Vec<Case> {
+    (0..n)
+        .into_par_iter()
+        .map(|index| {
+            let g = generated(index, seed, category);
+            Case {
+                origin: Origin::Generated {
+                    index,
+                    seed: g.seed,
+                },
+                category: g.category.name().to_owned(),
+                truth: Some(g.feasibility),
+                truth_source: TruthSource::Generator,
+                scenario: g.scenario,
+            }
+        })
+        .collect()
+}
+
+/// Every scenario file under `path` (or `path` itself), sorted, read and validated; the
+/// first file that fails ends the bench.
+fn file_cases(path: &Path, skip: Option<&Path>, only: Option<&str>) -> Result<Vec<Case>> {
+    let meta =
+        fs::metadata(path).map_err(|e| anyhow!("{}: cannot read: {}", shown(path), io_text(&e)))?;
+    let mut files = Vec::new();
+    if meta.is_dir() {
+        walk(path, &mut files)?;
+        if let Some(skip) = skip {
+            let skip = identity(skip);
+            files.retain(|f| identity(f) != skip);
+        }
+        if files.is_empty() {
+            bail!("{}: no scenario files (.toml, .json) in it", shown(path));
+        }
+    } else {
+        files.push(path.to_owned());
+    }
+    files.sort_by_cached_key(|f| sort_key(f));
+    let mut files: Vec<(PathBuf, String)> = files
+        .into_iter()
+        .map(|f| {
+            let c = file_category(&f);
+            (f, c)
+        })
+        .collect();
+    if let Some(only) = only {
+        files.retain(|(_, c)| c == only);
+        if files.is_empty() {
+            bail!("{}: no scenario files of category '{only}'", shown(path));
+        }
+    }
+    let read: Vec<Result<Case>> = files
+        .into_par_iter()
+        .map(|(file, category)| {
+            let scenario = seafield_io::read_scenario(&file)?;
+            let (truth, truth_source) = match scenario.name.as_deref().and_then(truth_in_name) {
+                Some(t) => (Some(t), TruthSource::Name),
+                None => match feasibility_by_grid(&scenario, TRUTH_CELL_NM) {
+                    Some(t) => (Some(t), TruthSource::Grid),
+                    None => (None, TruthSource::Unknown),
+                },
+            };
+            Ok(Case {
+                origin: Origin::File(file),
+                category,
+                truth,
+                truth_source,
+                scenario,
+            })
+        })
+        .collect();
+    read.into_iter().collect()
+}
+
+fn io_text(e: &io::Error) -> String {
+    let s = e.to_string();
+    match s.rfind(" (os error ") {
+        Some(i) if s.ends_with(')') => s[..i].to_owned(),
+        _ => s,
+    }
+}
+
+/// Collects the scenario files under `dir`; hidden entries are skipped, and symbolic links
+/// to directories are not followed.
+fn walk(dir: &Path, files: &mut Vec<PathBuf>) -> Result<()> {
+    let entries =
+        fs::read_dir(dir).map_err(|e| anyhow!("{}: cannot read: {}", shown(dir), io_text(&e)))?;
+    for entry in entries {
+        let entry = entry.map_err(|e| anyhow!("{}: cannot read: {}", shown(dir), io_text(&e)))?;
+        let path = entry.path();
+        let hidden = entry
+            .file_name()
+            .to_str()
+            .is_some_and(|n| n.starts_with('.'));
+        if hidden {
+            continue;
+        }
+        let kind = entry
+            .file_type()
+            .map_err(|e| anyhow!("{}: cannot read: {}", shown(&path), io_text(&e)))?;
+        if kind.is_dir() {
+            walk(&path, files)?;
+        } else if is_scenario_file_name(&path) && (kind.is_file() || path.is_file()) {
+            files.push(path);
+        }
+    }
+    Ok(())
+}
+
+/// The name's stem split at a final `-<number>`.
+fn split_index(stem: &str) -> Option<(&str, u64)> {
+    let (prefix, n) = stem.rsplit_once('-')?;
+    if prefix.is_empty() || n.is_empty() || !n.bytes().all(|b| b.is_ascii_digit()) {
+        return None;
+    }
+    Some((prefix, n.parse().ok()?))
+}
+
+/// Files in order of folder, then prefix, then index as a number (u-trap-2 before
+/// u-trap-10).
+fn sort_key(p: &Path) -> (PathBuf, String, u64, String) {
+    let stem = p
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let name = p
+        .file_name()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    let parent = p.parent().map(Path::to_owned).unwrap_or_default();
+    match split_index(&stem) {
+        Some((prefix, n)) => (parent, prefix.to_owned(), n, name),
+        None => (parent, stem, 0, name),
+    }
+}
+
+/// A file's category: the prefix before a final `-<number>` of its name, or else its
+/// folder's name.
+fn file_category(p: &Path) -> String {
+    let stem = p
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    if let Some((prefix, _)) = split_index(&stem) {
+        return prefix.to_owned();
+    }
+    let parent = match p.parent() {
+        Some(d) if !d.as_os_str().is_empty() => d.to_owned(),
+        _ => PathBuf::from("."),
+    };
+    let parent = fs::canonicalize(&parent).unwrap_or(parent);
+    parent
+        .file_name()
+        .map(|n| n.to_string_lossy().into_owned())
+        .unwrap_or_else(|| "(none)".into())
+}
+
+/// The ground truth at the end of a scenario name: `... (feasible)`, `... (infeasible)`.
+fn truth_in_name(name: &str) -> Option<Feasibility> {
+    let name = name.trim_end();
+    if name.ends_with("(infeasible)") {
+        Some(Feasibility::Infeasible)
+    } else if name.ends_with("(feasible)") {
+        Some(Feasibility::Feasible)
+    } else {
+        None
+    }
+}
+
+/// The smallest clearance of the route to any obstacle by brute force, over every segment
+/// (or the one point of a route without segments); `None` without obstacles or points.
+fn checked_clearance(points: &[TrajectoryPoint], obstacles: &[Obstacle]) -> Option<f64> {
+    if obstacles.is_empty() {
+        return None;
+    }
+    let min_over =
+        |f: &dyn Fn(&Obstacle) -> f64| obstacles.iter().map(f).fold(f64::INFINITY, f64::min);
+    match points {
+        [] => None,
+        [p] => Some(min_over(&|o| o.clearance_nm(p.position))),
+        _ => Some(
+            points
+                .windows(2)
+                .map(|w| min_over(&|o| o.segment_clearance_nm(w[0].position, w[1].position)))
+                .fold(f64::INFINITY, f64::min),
+        ),
+    }
+}
+
+fn evaluate(case: &Case, plan: &Plan, time: Duration) -> Row {
+    let s = &case.scenario;
+    let m = seafield::metrics::evaluate(&plan.points, &s.obstacles);
+    let checked = checked_clearance(&plan.points, &s.obstacles);
+    let violation = checked.is_some_and(|c| c < s.planner.safety_distance_nm - SAFETY_TOLERANCE_NM);
+    let reached = plan.outcome.is_reached();
+    let failure = if violation {
+        Some(Failure::SafetyViolation)
+    } else if reached && case.truth == Some(Feasibility::Infeasible) {
+        Some(Failure::WrongClaim)
+    } else if !reached && case.truth == Some(Feasibility::Feasible) {
+        Some(Failure::NotReached)
+    } else {
+        None
+    };
+    let (index, seed, file) = match &case.origin {
+        Origin::Generated { index, seed } => (Some(*index), Some(*seed), None),
+        Origin::File(p) => (None, None, Some(shown(p))),
+    };
+    Row {
+        category: case.category.clone(),
+        index,
+        seed,
+        file,
+        name: s.name.clone(),
+        feasibility: case.truth.map(Feasibility::name),
+        truth_source: case.truth_source,
+        status: plan.outcome.status(),
+        reason: plan.outcome.reason().map(str::to_owned),
+        steps: m.steps,
+        length_nm: m.path_length_nm,
+        length_ratio: seafield::metrics::length_ratio(plan, s.goal.position),
+        min_clearance_nm: m.min_clearance.map(|c| c.clearance_nm),
+        checked_min_clearance_nm: checked,
+        safety_violation: violation,
+        max_course_change_deg: m.max_course_change_deg,
+        escapes: plan.escapes.len(),
+        plan_time_us: time.as_secs_f64() * 1e6,
+        failure,
+    }
+}
+
+/// Known categories in the generator's order, then the others by name.
+fn category_order(name: &str) -> (usize, String) {
+    let known = Category::ALL.iter().position(|c| c.name() == name);
+    (known.unwrap_or(Category::ALL.len()), name.to_owned())
+}
+
+fn group(rows: &[Row]) -> Vec<Aggregate> {
+    let mut names: Vec<&str> = rows.iter().map(|r| r.category.as_str()).collect();
+    names.sort_by_key(|n| category_order(n));
+    names.dedup();
+    names
+        .into_iter()
+        .map(|n| aggregate(n, rows.iter().filter(|r| r.category == n)))
+        .collect()
+}
+
+fn mean(v: &[f64]) -> Option<f64> {
+    (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+}
+
+fn worst(v: &[f64]) -> Option<f64> {
+    v.iter().copied().reduce(f64::max)
+}
+
+fn aggregate<'a>(name: &str, rows: impl Iterator<Item = &'a Row>) -> Aggregate {
+    let mut a = Aggregate {
+        category: name.to_owned(),
+        ..Aggregate::default()
+    };
+    let (mut ratios, mut turns, mut times) = (Vec::new(), Vec::new(), Vec::new());
+    for r in rows {
+        a.scenarios += 1;
+        let reached = r.status == "reached";
+        match r.feasibility {
+            Some("feasible") => {
+                a.feasible += 1;
+                if reached {
+                    a.reached += 1;
+                } else {
+                    a.not_reached_feasible += 1;
+                    *a.not_reached_statuses.entry(r.status).or_insert(0) += 1;
+                }
+            }
+            Some(_) => {
+                a.infeasible += 1;
+                if reached {
+                    a.wrong_claims += 1;
+                } else if r.status == "unreachable" {
+                    a.unreachable_reported += 1;
+                }
+            }
+            None => {
+                a.unknown += 1;
+                if reached {
+                    a.unknown_reached += 1;
+                }
+            }
+        }
+        if r.safety_violation {
+            a.safety_violations += 1;
+        }
+        if reached {
+            ratios.extend(r.length_ratio);
+            turns.push(r.max_course_change_deg);
+        }
+        times.push(r.plan_time_us / 1000.0);
+    }
+    a.reached_pct = (a.feasible > 0).then(|| 100.0 * a.reached as f64 / a.feasible as f64);
+    a.length_ratio_mean = mean(&ratios);
+    a.length_ratio_worst = worst(&ratios);
+    a.max_course_change_mean_deg = mean(&turns);
+    a.max_course_change_worst_deg = worst(&turns);
+    a.plan_time_mean_ms = mean(&times);
+    a
+}
+
+fn statuses(s: &BTreeMap<&'static str, usize>) -> String {
+    s.iter()
+        .map(|(k, n)| format!("{n} {k}"))
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
+fn opt(v: Option<f64>, digits: usize) -> String {
+    v.map_or_else(|| "-".into(), |v| format!("{v:.digits$}"))
+}
+
+/// The table: one row per category, a rule, the total.
+fn table(categories: &[Aggregate], total: &Aggregate) -> String {
+    let with_unknown = total.unknown > 0;
+    let mut header = vec![
+        "category",
+        "scenarios",
+        "feasible",
+        "reached",
+        "violations",
+        "unreachable",
+        "wrong claims",
+        "missed",
+    ];
+    if with_unknown {
+        header.push("unknown");
+    }
+    header.extend([
+        "ratio mean",
+        "ratio worst",
+        "turn mean",
+        "turn worst",
+        "ms/plan",
+    ]);
+    let line = |a: &Aggregate| {
+        let mut cells = vec![
+            a.category.clone(),
+            a.scenarios.to_string(),
+            a.feasible.to_string(),
+            match a.reached_pct {
+                Some(p) => format!("{} ({p:.1}%)", a.reached),
+                None => "-".into(),
+            },
+            a.safety_violations.to_string(),
+            if a.infeasible > 0 {
+                format!("{}/{}", a.unreachable_reported, a.infeasible)
+            } else {
+                "-".into()
+            },
+            a.wrong_claims.to_string(),
+            if a.not_reached_feasible > 0 {
+                format!(
+                    "{} ({})",
+                    a.not_reached_feasible,
+                    statuses(&a.not_reached_statuses)
+                )
+            } else {
+                "0".into()
+            },
+        ];
+        if with_unknown {
+            cells.push(format!("{} ({} reached)", a.unknown, a.unknown_reached));
+        }
+        cells.extend([
+            opt(a.length_ratio_mean, 3),
+            opt(a.length_ratio_worst, 3),
+            opt(a.max_course_change_mean_deg, 1),
+            opt(a.max_course_change_worst_deg, 1),
+            opt(a.plan_time_mean_ms, 2),
+        ]);
+        cells
+    };
+    let mut rows: Vec<Vec<String>> = vec![header.iter().map(|h| (*h).to_owned()).collect()];
+    rows.extend(categories.iter().map(line));
+    let body = rows.len();
+    rows.push(line(total));
+    let widths: Vec<usize> = (0..header.len())
+        .map(|i| rows.iter().map(|r| r[i].chars().count()).max().unwrap_or(0))
+        .collect();
+    let render = |r: &Vec<String>| {
+        let cells: Vec<String> = r
+            .iter()
+            .zip(&widths)
+            .enumerate()
+            .map(|(i, (c, &w))| {
+                if i == 0 {
+                    format!("{c:<w$}")
+                } else {
+                    format!("{c:>w$}")
+                }
+            })
+            .collect();
+        cells.join("  ").trim_end().to_owned() + "\n"
+    };
+    let mut out = String::new();
+    for (i, r) in rows.iter().enumerate() {
+        if i == body {
+            let width = widths.iter().sum::<usize>() + 2 * (widths.len() - 1);
+            out += &"-".repeat(width);
+            out.push('\n');
+        }
+        out += &render(r);
+    }
+    out
+}
+
+/// The failing scenarios, up to [`LISTED`] of each kind, each with how to get it back.
+fn failures(rows: &[Row]) -> String {
+    let mut out = String::new();
+    for (kind, title) in [
+        (Failure::SafetyViolation, "safety violations"),
+        (
+            Failure::WrongClaim,
+            "wrong claims (reached on an infeasible scenario)",
+        ),
+        (Failure::NotReached, "feasible but not reached"),
+    ] {
+        let failing: Vec<&Row> = rows.iter().filter(|r| r.failure == Some(kind)).collect();
+        if failing.is_empty() {
+            continue;
+        }
+        out += &format!("\n{title} ({}):\n", failing.len());
+        for r in failing.iter().take(LISTED) {
+            let what = match (&r.file, r.seed) {
+                (Some(f), _) => f.clone(),
+                (None, Some(seed)) => format!(
+                    "{} (index {}; seafield generate --category {} --seed {seed} --random 1 --out DIR)",
+                    r.name.as_deref().unwrap_or("?"),
+                    r.index.unwrap_or(0),
+                    r.category
+                ),
+                (None, None) => r.name.clone().unwrap_or_default(),
+            };
+            let mut detail = r.status.to_owned();
+            if let Some(reason) = &r.reason {
+                detail += &format!(": {reason}");
+            }
+            if kind == Failure::SafetyViolation {
+                detail += &format!(
+                    "; clearance {} Nm",
+                    r.checked_min_clearance_nm
+                        .map_or_else(|| "-".into(), |c| format!("{c:.6}"))
+                );
+            }
+            out += &format!(
+                "  {what}: {detail}, {} steps, {} escapes\n",
+                r.steps, r.escapes
+            );
+        }
+        if failing.len() > LISTED {
+            out += &format!(
+                "  ... and {} more (every scenario is in --json)\n",
+                failing.len() - LISTED
+            );
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn file_names_give_categories_and_order() {
+        assert_eq!(split_index("u-trap-12"), Some(("u-trap", 12)));
+        assert_eq!(split_index("circle-field-0"), Some(("circle-field", 0)));
+        assert_eq!(split_index("situation-4"), Some(("situation", 4)));
+        assert_eq!(split_index("u-trap"), None);
+        assert_eq!(split_index("-3"), None);
+        assert_eq!(split_index("x-1a"), None);
+        assert_eq!(file_category(Path::new("a/b/u-trap-12.toml")), "u-trap");
+        let mut v = vec![
+            PathBuf::from("d/u-trap-10.toml"),
+            PathBuf::from("d/u-trap-2.toml"),
+            PathBuf::from("d/channel-3.json"),
+        ];
+        v.sort_by_cached_key(|f| sort_key(f));
+        assert_eq!(
+            v,
+            [
+                PathBuf::from("d/channel-3.json"),
+                PathBuf::from("d/u-trap-2.toml"),
+                PathBuf::from("d/u-trap-10.toml")
+            ]
+        );
+        assert!(is_scenario_file_name(Path::new("a.TOML")));
+        assert!(!is_scenario_file_name(Path::new(".a.toml")));
+        assert!(!is_scenario_file_name(Path::new("a.toml.tmp")));
+    }
+
+    #[test]
+    fn names_give_the_ground_truth() {
+        assert_eq!(
+            truth_in_name("u-trap #12 (feasible)"),
+            Some(Feasibility::Feasible)
+        );
+        assert_eq!(
+            truth_in_name("enclosed #1 (infeasible)"),
+            Some(Feasibility::Infeasible)
+        );
+        assert_eq!(truth_in_name("Situation 4"), None);
+    }
+
+    #[test]
+    fn the_independent_check_sees_a_segment_through_an_obstacle() {
+        use seafield::{Circle, Vec2};
+        let pt = |x: f64, y: f64| TrajectoryPoint {
+            t_s: 0.0,
+            position: Vec2::new(x, y),
+            course_deg: 0.0,
+        };
+        let obstacles = [Obstacle::Circle(Circle {
+            center: Vec2::new(0.0, 5.0),
+            radius_nm: 0.5,
+        })];
+        // Both ends far from the circle, the segment through it.
+        assert_eq!(
+            checked_clearance(&[pt(0.0, 0.0), pt(0.0, 10.0)], &obstacles),
+            Some(0.0)
+        );
+        let c = checked_clearance(&[pt(2.0, 0.0), pt(2.0, 10.0)], &obstacles).unwrap();
+        assert!((c - 1.5).abs() < 1e-12);
+        assert_eq!(checked_clearance(&[pt(0.0, 0.0)], &obstacles), Some(4.5));
+        assert_eq!(checked_clearance(&[pt(0.0, 0.0)], &[]), None);
+    }
+
+    #[test]
+    fn the_table_is_aligned() {
+        let a = Aggregate {
+            category: "u-trap".into(),
+            scenarios: 10,
+            feasible: 10,
+            reached: 9,
+            reached_pct: Some(90.0),
+            not_reached_feasible: 1,
+            not_reached_statuses: BTreeMap::from([("stuck", 1)]),
+            ..Aggregate::default()
+        };
+        let t = table(std::slice::from_ref(&a), &a);
+        let lines: Vec<&str> = t.lines().collect();
+        assert_eq!(lines.len(), 4, "{t}");
+        assert!(lines[1].starts_with("u-trap "), "{t}");
+        assert!(
+            lines[1].contains("9 (90.0%)") && lines[1].contains("1 (1 stuck)"),
+            "{t}"
+        );
+        // Right-aligned columns end at the same place.
+        let end = |l: &str, s: &str| l.find(s).map(|i| i + s.len());
+        assert_eq!(end(lines[0], "reached"), end(lines[1], "9 (90.0%)"), "{t}");
+    }
+}

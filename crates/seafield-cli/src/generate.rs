@@ -1,0 +1,200 @@
+//! `seafield generate`: writes seeded random scenarios with their ground truth.
+
+use std::fs;
+use std::io::{self, Write};
+use std::path::{Path, PathBuf};
+
+use anyhow::{Context, Result, anyhow};
+use clap::Args;
+use rayon::prelude::*;
+use seafield::generate::{Category, Generated, generate, generate_mixed};
+use seafield_io::{scenario_to_json, scenario_to_toml, write_file_atomic};
+
+use crate::say;
+
+/// The categories as the help text describes them.
+pub const CATEGORIES_HELP: &str = "\
+Categories (every scenario validates; start and goal 10-25 Nm apart, 8-16 kn, a quarter
+with a turn-rate limit of 30-90 deg/min, default planner settings; the ground truth is
+proven on a grid, independently of the planner):
+  circle-field  5-40 circles (radius 0.1-1 Nm) within 6 Nm of the straight track, some
+                dead on it                                                    feasible
+  u-trap        a U-shaped trap 3-8 Nm across, open towards the start, across the track
+                (a polygon or a chain of circles), plus up to 4 circles       feasible
+  v-trap        a V-shaped trap (walls 3-8 Nm, apex 40-100 deg pointing at the goal),
+                open towards the start, plus up to 4 circles                  feasible
+  channel       a passage 2*safety + 0.45 to 2*safety + 3 Nm wide between islands or
+                coasts that the track needs (a quarter: a harbour, the goal in a bay
+                behind such a passage), plus up to 3 circles                  feasible
+  enclosed      the goal enclosed 2.3-5 Nm away by a ring of circles, two C-shaped
+                polygons, or a bay, with gaps narrower than 2*safety          infeasible";
+
+const GENERATE_LONG_ABOUT: &str = "\
+Writes N seeded random scenarios, with a known answer, as scenario files in DIR.
+
+Without --category the scenarios cycle through the five categories (index % 5, in the
+order below), each with a seed derived from --seed and its index; with --category they are
+all of that category, with the seeds --seed, --seed + 1, ... The same arguments always give
+the same files, byte for byte.
+
+Each file is DIR/<category>-<index>.toml (or .json with --json), index 0 to N-1, in the
+format 'seafield plan --help' describes, every setting written out. The ground truth is in
+the scenario's name, e.g. \"u-trap #12 (feasible)\": the category and the seed, so that
+'--category u-trap --seed 12 --random 1' writes the same scenario again, and whether a safe
+route exists. 'seafield bench DIR' reads it from there. DIR is created if needed; files of
+the same names are replaced (each only once its new content is complete).";
+
+const GENERATE_AFTER_HELP: &str = "\
+Output: one line per category with the number of files written and their ground truth.
+
+Exit codes:
+  0   every file was written
+  2   invalid arguments, or DIR or a file that cannot be written
+
+Examples:
+  seafield generate --random 100 --seed 1 --out scenarios
+  seafield generate --random 20 --category u-trap --seed 7 --out traps --json";
+
+/// Arguments of `seafield generate`.
+#[derive(Args, Debug)]
+#[command(long_about = GENERATE_LONG_ABOUT, after_help = format!("{CATEGORIES_HELP}\n\n{GENERATE_AFTER_HELP}"))]
+pub struct GenerateArgs {
+    /// Number of scenarios to write
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    pub random: u64,
+    /// Seed of the sequence
+    #[arg(long, value_name = "S", default_value_t = 1)]
+    pub seed: u64,
+    /// Directory to write them to (created if needed)
+    #[arg(long, value_name = "DIR")]
+    pub out: PathBuf,
+    /// Only scenarios of this category (default: all five in turn)
+    #[arg(long, value_name = "NAME", value_parser = category_names())]
+    pub category: Option<String>,
+    /// Write JSON files instead of TOML
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// The category names, for clap.
+pub fn category_names() -> clap::builder::PossibleValuesParser {
+    clap::builder::PossibleValuesParser::new(Category::ALL.map(Category::name))
+}
+
+/// The category of this name, or an error listing the names.
+pub fn category(name: &str) -> Result<Category> {
+    Category::from_name(name).ok_or_else(|| {
+        let names: Vec<&str> = Category::ALL.map(Category::name).to_vec();
+        anyhow!(
+            "unknown category '{name}' (the categories are {})",
+            names.join(", ")
+        )
+    })
+}
+
+/// The `index`-th generated scenario: of the mixed sequence of `seed`, or of `category`
+/// with seed `seed + index`.
+pub fn generated(index: u64, seed: u64, category: Option<Category>) -> Generated {
+    match category {
+        Some(c) => generate(c, seed.wrapping_add(index)),
+        None => generate_mixed(index, seed),
+    }
+}
+
+/// The scenario name with its ground truth: `u-trap #12 (feasible)`.
+pub fn name_with_truth(g: &Generated) -> String {
+    let base = g
+        .scenario
+        .name
+        .clone()
+        .unwrap_or_else(|| format!("{} #{}", g.category.name(), g.seed));
+    format!("{base} ({})", g.feasibility.name())
+}
+
+/// Runs `seafield generate`.
+pub fn generate_command(args: &GenerateArgs) -> Result<u8> {
+    let category = args.category.as_deref().map(category).transpose()?;
+    let dir = &args.out;
+    fs::create_dir_all(dir).with_context(|| {
+        format!(
+            "{}: cannot create the directory",
+            crate::shown(dir).trim_end_matches('/')
+        )
+    })?;
+    let ext = if args.json { "json" } else { "toml" };
+    let written: Vec<Result<(Category, seafield::generate::Feasibility, PathBuf)>> = (0..args
+        .random)
+        .into_par_iter()
+        .map(|i| {
+            let mut g = generated(i, args.seed, category);
+            g.scenario.name = Some(name_with_truth(&g));
+            let text = if args.json {
+                scenario_to_json(&g.scenario)
+            } else {
+                scenario_to_toml(&g.scenario)
+            };
+            let path = dir.join(format!("{}-{i}.{ext}", g.category.name()));
+            write_file_atomic(&path, text.as_bytes())?;
+            Ok((g.category, g.feasibility, path))
+        })
+        .collect();
+    let mut counts: Vec<(Category, seafield::generate::Feasibility, usize)> = Vec::new();
+    let mut paths = Vec::with_capacity(written.len());
+    for w in written {
+        let (c, f, p) = w?;
+        match counts.iter_mut().find(|(k, _, _)| *k == c) {
+            Some(entry) => entry.2 += 1,
+            None => counts.push((c, f, 1)),
+        }
+        paths.push(p);
+    }
+    counts.sort_by_key(|(c, _, _)| Category::ALL.iter().position(|k| k == c));
+
+    let others = other_scenario_files(dir, &paths);
+    if others > 0 {
+        let noun = if others == 1 { "file" } else { "files" };
+        say(&format!(
+            "warning: {} also holds {others} other scenario {noun}, which 'seafield bench' will read too",
+            crate::shown(dir)
+        ));
+    }
+    let format = if args.json { "JSON" } else { "TOML" };
+    let mut out = format!(
+        "wrote {} {format} scenarios to {} (seed {}):\n",
+        args.random,
+        crate::shown(dir),
+        args.seed
+    );
+    let width = counts
+        .iter()
+        .map(|(c, _, _)| c.name().len())
+        .max()
+        .unwrap_or(0);
+    let count_width = counts
+        .iter()
+        .map(|(_, _, n)| n.to_string().len())
+        .max()
+        .unwrap_or(0);
+    for (c, f, n) in &counts {
+        out += &format!("  {:<width$}  {n:>count_width$}  {}\n", c.name(), f.name());
+    }
+    let _ = io::stdout().lock().write_all(out.as_bytes());
+    Ok(0)
+}
+
+/// How many `.toml`/`.json` files directly in `dir` are not among `written`.
+fn other_scenario_files(dir: &Path, written: &[PathBuf]) -> usize {
+    let Ok(entries) = fs::read_dir(dir) else {
+        return 0;
+    };
+    let written: std::collections::HashSet<&std::ffi::OsStr> =
+        written.iter().filter_map(|p| p.file_name()).collect();
+    entries
+        .filter_map(|e| e.ok())
+        .filter(|e| {
+            let name = e.file_name();
+            crate::bench::is_scenario_file_name(Path::new(&name))
+                && !written.contains(name.as_os_str())
+        })
+        .count()
+}
