@@ -72,9 +72,9 @@ Columns:
                 largest course change between consecutive steps, degrees, over the
                 reached ones
   ms/plan       mean planning time per scenario, milliseconds
-Then the throughput: scenarios / wall time of the planning alone (without generating,
-reading, measuring and checking), for the whole run and per thread; then the failing
-scenarios, up to 10 of each kind, with how to get each one back.
+Then the throughput (plans/s): scenarios / wall time of the planning alone (without
+generating, reading, measuring and checking), for the whole run and per thread; then the
+failing scenarios, up to 10 of each kind, with how to get each one back.
 
 --json FILE writes all of it: the settings, the throughput, the aggregates per category
 and in total (the columns above), and one row per scenario (category, index and seed or
@@ -105,9 +105,9 @@ pub struct BenchArgs {
     /// Plan N generated scenarios instead (all five categories in turn, or --category)
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
     pub random: Option<u64>,
-    /// Seed of the generated scenarios (with --random)
-    #[arg(long, value_name = "S", requires = "random", default_value_t = 1)]
-    pub seed: u64,
+    /// Seed of the generated scenarios (with --random) [default: 1]
+    #[arg(long, value_name = "S", requires = "random")]
+    pub seed: Option<u64>,
     /// Only scenarios of this category (with --random: one of the five below)
     #[arg(long, value_name = "NAME")]
     pub category: Option<String>,
@@ -262,6 +262,7 @@ pub fn bench_command(args: &BenchArgs) -> Result<u8> {
         Some(t) => usize::from(t),
         None => std::thread::available_parallelism().map_or(1, |n| n.get()),
     };
+    let seed = args.seed.unwrap_or(1);
     let random_category = match (&args.category, args.random) {
         (Some(name), Some(_)) => Some(category(name)?),
         _ => None,
@@ -275,7 +276,7 @@ pub fn bench_command(args: &BenchArgs) -> Result<u8> {
         .context("cannot start the threads")?;
 
     let cases = pool.install(|| match (&args.path, args.random) {
-        (_, Some(n)) => Ok(random_cases(n, args.seed, random_category)),
+        (_, Some(n)) => Ok(random_cases(n, seed, random_category)),
         (Some(path), None) => file_cases(path, args.json.as_deref(), args.category.as_deref()),
         (None, None) => bail!("give a PATH of scenario files or --random N"),
     })?;
@@ -317,7 +318,8 @@ pub fn bench_command(args: &BenchArgs) -> Result<u8> {
                 .par_iter()
                 .zip(plans)
                 .map(|(c, (plan, time))| {
-                    let invalid = |e: seafield::ValidationError| anyhow!("{}: {e}", c.origin_text());
+                    let invalid =
+                        |e: seafield::ValidationError| anyhow!("{}: {e}", c.origin_text());
                     let mut plan = plan.map_err(invalid)?;
                     // The plan computes the shortest safe path only when it needs it; the
                     // length ratio needs it always (untimed).
@@ -359,10 +361,7 @@ pub fn bench_command(args: &BenchArgs) -> Result<u8> {
 
     if let Some(p) = &args.json {
         let source = match (args.random, &args.path) {
-            (Some(n), _) => Source::Random {
-                random: n,
-                seed: args.seed,
-            },
+            (Some(n), _) => Source::Random { random: n, seed },
             (None, path) => Source::Path {
                 path: path.as_deref().map(shown).unwrap_or_default(),
             },
@@ -514,7 +513,7 @@ fn file_cases(path: &Path, skip: Option<&Path>, only: Option<&str>) -> Result<Ve
     read.into_iter().collect()
 }
 
-fn io_text(e: &io::Error) -> String {
+pub fn io_text(e: &io::Error) -> String {
     let s = e.to_string();
     match s.rfind(" (os error ") {
         Some(i) if s.ends_with(')') => s[..i].to_owned(),
@@ -853,9 +852,10 @@ fn table(categories: &[Aggregate], total: &Aggregate) -> String {
     out
 }
 
-/// The failing scenarios, up to [`LISTED`] of each kind, each with how to get it back.
+/// The failing scenarios, up to [`LISTED`] of each kind, and how to get them back.
 fn failures(rows: &[Row]) -> String {
     let mut out = String::new();
+    let mut generated = false;
     for (kind, title) in [
         (Failure::SafetyViolation, "safety violations"),
         (
@@ -870,31 +870,29 @@ fn failures(rows: &[Row]) -> String {
         }
         out += &format!("\n{title} ({}):\n", failing.len());
         for r in failing.iter().take(LISTED) {
-            let what = match (&r.file, r.seed) {
+            let what = match (&r.file, r.index) {
                 (Some(f), _) => f.clone(),
-                (None, Some(seed)) => format!(
-                    "{} (index {}; seafield generate --category {} --seed {seed} --random 1 --out DIR)",
-                    r.name.as_deref().unwrap_or("?"),
-                    r.index.unwrap_or(0),
-                    r.category
-                ),
+                (None, Some(index)) => {
+                    generated = true;
+                    format!("{} (index {index})", r.name.as_deref().unwrap_or("?"))
+                }
                 (None, None) => r.name.clone().unwrap_or_default(),
             };
-            let mut detail = r.status.to_owned();
+            let mut detail = format!(
+                "{} after {}, {}",
+                r.status,
+                count(r.steps, "step", "steps"),
+                count(r.escapes, "escape", "escapes")
+            );
+            if kind == Failure::SafetyViolation {
+                if let Some(c) = r.checked_min_clearance_nm {
+                    detail += &format!(", clearance {c:.6} Nm");
+                }
+            }
             if let Some(reason) = &r.reason {
                 detail += &format!(": {reason}");
             }
-            if kind == Failure::SafetyViolation {
-                detail += &format!(
-                    "; clearance {} Nm",
-                    r.checked_min_clearance_nm
-                        .map_or_else(|| "-".into(), |c| format!("{c:.6}"))
-                );
-            }
-            out += &format!(
-                "  {what}: {detail}, {} steps, {} escapes\n",
-                r.steps, r.escapes
-            );
+            out += &format!("  {what}: {detail}\n");
         }
         if failing.len() > LISTED {
             out += &format!(
@@ -902,6 +900,11 @@ fn failures(rows: &[Row]) -> String {
                 failing.len() - LISTED
             );
         }
+    }
+    if generated {
+        out += "\nto get a generated one back as a file (CATEGORY #SEED in its name):\n  \
+                seafield generate --category CATEGORY --seed SEED --random 1 --out DIR\n  \
+                (writes DIR/CATEGORY-0.toml, for 'seafield plan')\n";
     }
     out
 }

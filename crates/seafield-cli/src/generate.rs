@@ -4,7 +4,7 @@ use std::fs;
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
 
-use anyhow::{Context, Result, anyhow};
+use anyhow::{Result, anyhow};
 use clap::Args;
 use rayon::prelude::*;
 use seafield::generate::{Category, Generated, generate, generate_mixed};
@@ -115,10 +115,11 @@ pub fn name_with_truth(g: &Generated) -> String {
 pub fn generate_command(args: &GenerateArgs) -> Result<u8> {
     let category = args.category.as_deref().map(category).transpose()?;
     let dir = &args.out;
-    fs::create_dir_all(dir).with_context(|| {
-        format!(
-            "{}: cannot create the directory",
-            crate::shown(dir).trim_end_matches('/')
+    fs::create_dir_all(dir).map_err(|e| {
+        anyhow!(
+            "{}: cannot create the directory: {}",
+            crate::shown(dir),
+            crate::bench::io_text(&e)
         )
     })?;
     let ext = if args.json { "json" } else { "toml" };

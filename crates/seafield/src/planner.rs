@@ -52,6 +52,9 @@ const HISTORY_WINDOWS: usize = 8;
 /// Escapes that may use a local guide before the global one takes over.
 const LOCAL_ESCAPES: usize = 100;
 
+/// Fraction of the safety distance the guide gives up (see [`Planner::guides`]).
+const GUIDE_SLACK: f64 = 2e-3;
+
 /// Stall escapes allowed in one plan before it ends as stuck.
 const MAX_ESCAPES: usize = 200;
 
@@ -72,7 +75,7 @@ pub struct Planner<'a> {
     /// Steps without progress that make a stall.
     stall_window: usize,
     /// The global guide's graph, built on first use: plain open-water routes never need it.
-    guide: std::sync::OnceLock<Guide>,
+    guide: std::sync::OnceLock<Guides>,
     /// Radius of the local guide built at a stall, Nm.
     local_radius_nm: f64,
 }
@@ -128,7 +131,7 @@ impl<'a> Planner<'a> {
 
     /// The guide over the obstacles within the local radius of `center`: cheap to build
     /// among thousands of obstacles, and enough to get out of the trap at hand.
-    fn local_guide(&self, center: Vec2) -> Guide {
+    fn local_guide(&self, center: Vec2) -> Guides {
         let mut prims = Vec::new();
         self.index
             .primitives_near(center, self.local_radius_nm, &mut prims);
@@ -139,12 +142,28 @@ impl<'a> Planner<'a> {
             .iter()
             .map(|&i| self.scenario.obstacles[i].clone())
             .collect();
-        Guide::new(&obstacles, self.safety_nm())
+        self.guides(&obstacles)
     }
 
-    fn guide(&self) -> &Guide {
+    /// The guides over `obstacles`.
+    ///
+    /// The guide keeps a hair less than the safety distance, so that a point of a route
+    /// (at the safety distance or more) is never inside its inflated shapes; the step
+    /// checks still hold the full distance. A ship with a turn-rate limit also gets a wide
+    /// guide, keeping one turning radius more, so that it has room to follow its bends.
+    fn guides(&self, obstacles: &[crate::obstacle::Obstacle]) -> Guides {
+        let s = self.safety_nm();
+        let plain = s * (1.0 - GUIDE_SLACK) - 1e-6;
+        Guides {
+            plain: Guide::new(obstacles, plain.max(0.0)),
+            wide: (self.orbit_radius_nm > 0.0)
+                .then(|| Guide::new(obstacles, s + self.orbit_radius_nm)),
+        }
+    }
+
+    fn guide(&self) -> &Guides {
         self.guide
-            .get_or_init(|| Guide::new(&self.scenario.obstacles, self.safety_nm()))
+            .get_or_init(|| self.guides(&self.scenario.obstacles))
     }
 
     /// The shortest safe path from the start to the goal (the global guide): the reference
@@ -153,7 +172,7 @@ impl<'a> Planner<'a> {
     /// on demand, reusing the guide's graph.
     pub fn shortest_safe_path(&self) -> GuidePath {
         let s = self.scenario;
-        self.guide().path(s.ship.position, s.goal.position)
+        self.guide().plain.path(s.ship.position, s.goal.position)
     }
 
     /// Fills [`Plan::guide`] with the start-to-goal shortest safe path when the plan did
@@ -197,6 +216,24 @@ impl<'a> Planner<'a> {
 
     fn safety_nm(&self) -> f64 {
         self.scenario.planner.safety_distance_nm
+    }
+}
+
+/// The guides of a set of obstacles: see [`Planner::guides`].
+#[derive(Debug)]
+struct Guides {
+    plain: Guide,
+    wide: Option<Guide>,
+}
+
+impl Guides {
+    /// The wide guide's path when it has one, else the plain guide's answer (whose
+    /// "unreachable" is a proof for the safety distance).
+    fn path(&self, from: Vec2, to: Vec2) -> GuidePath {
+        if let Some(GuidePath::Path(p)) = self.wide.as_ref().map(|w| w.path(from, to)) {
+            return GuidePath::Path(p);
+        }
+        self.plain.path(from, to)
     }
 }
 
@@ -556,7 +593,7 @@ impl<'p, 'a> Steps<'p, 'a> {
                         self.planner.projection_window_nm(),
                     )
                     .0;
-                remaining.min(d)
+                remaining
             }
             _ => d,
         };
@@ -645,7 +682,14 @@ impl<'p, 'a> Steps<'p, 'a> {
             self.outcome = Some(Outcome::Stuck { reason });
             return false;
         }
-        self.withdraw(&path, local.is_some().then_some((stall, r / 2.0)));
+        // Withdraw only where the guide can take the ship on from.
+        let mut path = path;
+        if let Some(k) = self.withdrawal_point(&path, local.is_some().then_some((stall, r / 2.0))) {
+            if let GuidePath::Path(p) = guide.path(self.pending[k].position, goal) {
+                self.withdraw_to(k);
+                path = p;
+            }
+        }
         self.since_progress = 0;
         self.best_goal_nm = f64::INFINITY;
         self.escapes.push(Escape {
@@ -655,23 +699,6 @@ impl<'p, 'a> Steps<'p, 'a> {
         });
         self.mode = match cfg.escape {
             EscapeStrategy::Guide | EscapeStrategy::None => {
-                let path = if self.position == stall {
-                    path
-                } else {
-                    match guide.path(self.position, goal) {
-                        GuidePath::Path(p) => p,
-                        GuidePath::Unreachable { reason } => {
-                            // Reachable from the stall point but not from a point of a safe
-                            // route to it: only the guide's margins can do that.
-                            self.outcome = Some(Outcome::Stuck {
-                                reason: format!(
-                                    "the guide found no path from the withdrawal point: {reason}"
-                                ),
-                            });
-                            return false;
-                        }
-                    }
-                };
                 guide_mode(path, local.is_some().then_some((stall, r / 2.0)))
             }
             EscapeStrategy::WallFollow => {
@@ -752,13 +779,14 @@ impl<'p, 'a> Steps<'p, 'a> {
     /// start of it: the paper's withdrawal "to a position that excludes the entry into the
     /// area of obstacles", so a stall leaves no dead end in the returned route.
     ///
-    /// The point to go back to is the pending one (within `within` of the stall point, when
+    /// This finds the point to go back to, [`Steps::withdraw_to`] goes there. It is the
+    /// pending one (within `within` of the stall point, when
     /// given) from which the route looks shortest: the steps sailed to it plus the cheapest
     /// join onto `guide`, the safe path from the stall point (a straight line to one of its
     /// vertices, then along it).
-    fn withdraw(&mut self, guide: &[Vec2], within: Option<(Vec2, f64)>) {
+    fn withdrawal_point(&self, guide: &[Vec2], within: Option<(Vec2, f64)>) -> Option<usize> {
         if guide.len() < 2 {
-            return;
+            return None;
         }
         let front = self.step + 1 - self.pending.len();
         let mut remaining = vec![0.0; guide.len()];
@@ -781,10 +809,12 @@ impl<'p, 'a> Steps<'p, 'a> {
                 keep = (i, cost);
             }
         }
-        let keep = keep.0;
-        if keep + 1 >= self.pending.len() {
-            return;
-        }
+        (keep.0 + 1 < self.pending.len()).then_some(keep.0)
+    }
+
+    /// Goes back to pending point `keep`, cutting the points after it.
+    fn withdraw_to(&mut self, keep: usize) {
+        let front = self.step + 1 - self.pending.len();
         self.pending.truncate(keep + 1);
         let back = *self.pending.back().expect("the kept point is pending");
         self.position = back.position;
@@ -792,7 +822,6 @@ impl<'p, 'a> Steps<'p, 'a> {
         self.t_s = back.t_s;
         self.step = front + keep;
     }
-
     /// One step: pushes its point to `pending`, or sets the outcome.
     fn advance(&mut self) {
         if self.outcome.is_some() {

@@ -549,3 +549,17 @@ fn stress_random_fields_agree_with_a_grid() {
     }
     println!("paths {paths}, unreachable {unreachable}");
 }
+
+#[test]
+fn zz_debug_repro() {
+    use seafield::generate::{Category, generate};
+    let g = generate(Category::CircleField, 14915911161672399116);
+    let s = &g.scenario;
+    println!("{:?}", g.feasibility);
+    for o in &s.obstacles {
+        println!("{o:?}");
+    }
+    println!("start {:?} goal {:?}", s.ship.position, s.goal.position);
+    let p = shortest_safe_path(&s.obstacles, s.ship.position, s.goal.position, 1.0);
+    println!("{p:?}");
+}
