@@ -67,7 +67,9 @@ Columns:
                 there are any; they count in no other check)
   ratio mean, ratio worst
                 (route length + distance left to the goal) / shortest safe length, over
-                the reached ones
+                the reached ones; the shortest safe length is the planner's global guide,
+                which goes round polygons circumscribing the inflated circles, so a ratio
+                can be slightly below 1
   turn mean, turn worst
                 largest course change between consecutive steps, degrees, over the
                 reached ones
@@ -106,7 +108,7 @@ pub struct BenchArgs {
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
     pub random: Option<u64>,
     /// Seed of the generated scenarios (with --random) [default: 1]
-    #[arg(long, value_name = "S", requires = "random")]
+    #[arg(long, value_name = "S", requires = "random", conflicts_with = "path")]
     pub seed: Option<u64>,
     /// Only scenarios of this category (with --random: one of the five below)
     #[arg(long, value_name = "NAME")]
@@ -211,6 +213,8 @@ struct Aggregate {
     not_reached_statuses: BTreeMap<&'static str, usize>,
     /// Unknown ground truth and reached.
     unknown_reached: usize,
+    /// Reached, but without a length ratio: the planner found no shortest safe path.
+    reached_without_ratio: usize,
     length_ratio_mean: Option<f64>,
     length_ratio_worst: Option<f64>,
     max_course_change_mean_deg: Option<f64>,
@@ -336,7 +340,7 @@ pub fn bench_command(args: &BenchArgs) -> Result<u8> {
     }
     progress.finish_and_clear();
 
-    let mut categories = group(&rows);
+    let categories = group(&rows);
     let total = aggregate("total", rows.iter());
     let secs = wall.as_secs_f64();
     let plans_per_s = if secs > 0.0 {
@@ -368,7 +372,6 @@ pub fn bench_command(args: &BenchArgs) -> Result<u8> {
         };
         // Infinite throughput (no measurable time) would be null; keep it a number.
         let finite = |v: f64| if v.is_finite() { v } else { f64::MAX };
-        categories.sort_by_key(|a| category_order(&a.category));
         let summary = Summary {
             source,
             category_filter: args.category.as_deref(),
@@ -732,7 +735,10 @@ fn aggregate<'a>(name: &str, rows: impl Iterator<Item = &'a Row>) -> Aggregate {
             a.safety_violations += 1;
         }
         if reached {
-            ratios.extend(r.length_ratio);
+            match r.length_ratio {
+                Some(ratio) => ratios.push(ratio),
+                None => a.reached_without_ratio += 1,
+            }
             turns.push(r.max_course_change_deg);
         }
         times.push(r.plan_time_us / 1000.0);
@@ -899,6 +905,31 @@ fn failures(rows: &[Row]) -> String {
                 "  ... and {} more (every scenario is in --json)\n",
                 failing.len() - LISTED
             );
+        }
+    }
+    let odd: Vec<&Row> = rows
+        .iter()
+        .filter(|r| r.status == "reached" && r.length_ratio.is_none())
+        .collect();
+    if !odd.is_empty() {
+        out += &format!(
+            "\nnote: reached, but the planner finds no shortest safe path from the start, so no \
+             length ratio ({}):\n",
+            odd.len()
+        );
+        for r in odd.iter().take(LISTED) {
+            let what = match (&r.file, r.index) {
+                (Some(f), _) => f.clone(),
+                (None, Some(index)) => {
+                    generated = true;
+                    format!("{} (index {index})", r.name.as_deref().unwrap_or("?"))
+                }
+                (None, None) => r.name.clone().unwrap_or_default(),
+            };
+            out += &format!("  {what}\n");
+        }
+        if odd.len() > LISTED {
+            out += &format!("  ... and {} more\n", odd.len() - LISTED);
         }
     }
     if generated {

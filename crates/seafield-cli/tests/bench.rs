@@ -120,8 +120,11 @@ fn check_bench(r: &Run, v: &Value, scenarios: u64) {
             (c - m).abs() < 1e-6,
             "metrics and the check disagree: {row}"
         );
-        if row["status"] == "reached" {
-            assert!(row["length_ratio"].as_f64().unwrap() >= 1.0 - 1e-9, "{row}");
+        // The shortest safe length is that of the guide, which goes round polygons
+        // circumscribing the inflated circles: a route can be a little shorter.
+        if let Some(ratio) = row["length_ratio"].as_f64() {
+            assert_eq!(row["status"], "reached", "{row}");
+            assert!(ratio > 0.99, "{row}");
         }
     }
     let passed = not_reached == 0;
@@ -319,10 +322,13 @@ fn files_and_generated_scenarios_plan_the_same() {
         dir.path(),
         &["bench", "--random", "10", "--seed", "3", "--json", "b.json"],
     );
+    let (ra, rb) = (a, b);
     let (a, b) = (
         read_json(&dir.path().join("a.json")),
         read_json(&dir.path().join("b.json")),
     );
+    check_bench(&ra, &a, 10);
+    check_bench(&rb, &b, 10);
     let key = |r: &Value| {
         let name = r["name"].as_str().unwrap();
         let name = name.rsplit_once(" (").map_or(name, |(n, _)| n).to_owned();
@@ -493,7 +499,7 @@ fn bad_arguments_exit_2_with_one_line() {
     for (args, needle) in [
         (&["bench"][..], "--random"),
         (&["bench", "tmp", "--random", "3"], "cannot be used"),
-        (&["bench", "tmp", "--seed", "3"], "--random"),
+        (&["bench", "tmp", "--seed", "3"], "--seed"),
         (
             &["bench", "--random", "3", "--category", "nope"],
             "unknown category 'nope'",
@@ -524,7 +530,13 @@ fn bad_arguments_exit_2_with_one_line() {
             "nope",
         ),
         (
-            &["generate", "--random", "2", "--out", "tmp/u-trap-0.toml"],
+            &[
+                "generate",
+                "--random",
+                "2",
+                "--out",
+                "tmp/circle-field-0.toml",
+            ],
             "cannot create",
         ),
     ] {

@@ -55,6 +55,9 @@ const LOCAL_ESCAPES: usize = 100;
 /// Fraction of the safety distance the guide gives up (see [`Planner::guides`]).
 const GUIDE_SLACK: f64 = 2e-3;
 
+/// Length of the longest straight run to a safe orbit, Nm (see `Steps::state_safe`).
+const STRAIGHT_RUN_NM: f64 = 4.0;
+
 /// Stall escapes allowed in one plan before it ends as stuck.
 const MAX_ESCAPES: usize = 200;
 
@@ -74,6 +77,8 @@ pub struct Planner<'a> {
     reach_nm: f64,
     /// Steps without progress that make a stall.
     stall_window: usize,
+    /// Longest straight run, in steps, that may lead to a safe orbit (turn-limited only).
+    straight_run: usize,
     /// The global guide's graph, built on first use: plain open-water routes never need it.
     guide: std::sync::OnceLock<Guides>,
     /// Radius of the local guide built at a stall, Nm.
@@ -109,10 +114,14 @@ impl<'a> Planner<'a> {
             Some(d) => step_nm / (2.0 * (d.to_radians() / 2.0).sin()),
             None => 0.0,
         };
-        let reach_nm = cfg
-            .detection_range_nm
-            .max(cfg.safety_distance_nm + step_nm + 2.0 * orbit_radius_nm)
-            + step_nm;
+        // Straight runs of up to a few Nm, for turn-limited ships in channels.
+        let straight_run = match max_turn_deg {
+            Some(_) => ((STRAIGHT_RUN_NM / step_nm).ceil() as usize).clamp(1, 400),
+            None => 0,
+        };
+        let reach_nm = cfg.detection_range_nm.max(
+            cfg.safety_distance_nm + step_nm * (1 + straight_run) as f64 + 2.0 * orbit_radius_nm,
+        ) + step_nm;
         let stall_window =
             ((3.0 * cfg.detection_range_nm / step_nm).ceil() as usize).clamp(20, 400);
         Ok(Planner {
@@ -124,6 +133,7 @@ impl<'a> Planner<'a> {
             orbit_radius_nm,
             reach_nm,
             stall_window,
+            straight_run,
             guide: std::sync::OnceLock::new(),
             local_radius_nm: (6.0 * cfg.detection_range_nm + 4.0 * orbit_radius_nm).max(12.0),
         })
@@ -430,14 +440,35 @@ impl<'p, 'a> Steps<'p, 'a> {
     }
 
     /// True when the state reached by a step on `course` keeps a safe orbit.
+    ///
+    /// Safe means: an orbit from here is clear, or the ship can hold its course for up to
+    /// [`Planner::straight_run`] steps, each checked, to a point whose orbit is clear. The
+    /// second lets a turn-limited ship pass a channel too narrow to turn in: a state with a
+    /// run of k steps leads, one step straight on, to a state with a run of k − 1.
     fn state_safe(&self, to: Vec2, course_deg: f64) -> bool {
-        match self.planner.max_turn_deg {
-            None => true,
-            Some(turn) => {
-                self.orbit_safe(to, course_deg + turn, 1.0)
-                    || self.orbit_safe(to, course_deg - turn, -1.0)
-            }
+        let Some(turn) = self.planner.max_turn_deg else {
+            return true;
+        };
+        let orbit = |p: Vec2| {
+            self.orbit_safe(p, course_deg + turn, 1.0)
+                || self.orbit_safe(p, course_deg - turn, -1.0)
+        };
+        if orbit(to) {
+            return true;
         }
+        let step = course_to_unit(course_deg) * self.planner.step_nm;
+        let mut p = to;
+        for _ in 0..self.planner.straight_run {
+            let q = p + step;
+            if !self.segment_safe(p, q) {
+                return false;
+            }
+            if orbit(q) {
+                return true;
+            }
+            p = q;
+        }
+        false
     }
 
     fn admissible(&self, course_deg: f64) -> Option<Vec2> {

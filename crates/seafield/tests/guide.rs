@@ -557,9 +557,63 @@ fn zz_debug_repro() {
     let s = &g.scenario;
     println!("{:?}", g.feasibility);
     for o in &s.obstacles {
-        println!("{o:?}");
+        if let Obstacle::Circle(c) = o {
+            println!("C {} {} {}", c.center.x, c.center.y, c.radius_nm);
+        }
     }
-    println!("start {:?} goal {:?}", s.ship.position, s.goal.position);
+    println!(
+        "S {} {} {} {}",
+        s.ship.position.x, s.ship.position.y, s.goal.position.x, s.goal.position.y
+    );
     let p = shortest_safe_path(&s.obstacles, s.ship.position, s.goal.position, 1.0);
     println!("{p:?}");
+}
+
+#[test]
+#[ignore]
+fn zz_scan() {
+    use seafield::generate::{Feasibility, generate_mixed};
+    let base: u64 = std::env::var("BASE")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(1);
+    let n: u64 = std::env::var("N")
+        .ok()
+        .and_then(|v| v.parse().ok())
+        .unwrap_or(5000);
+    let mut bad = 0;
+    let mut worst = (0.0f64, 0u64);
+    for i in 0..n {
+        let g = generate_mixed(i, base);
+        let s = &g.scenario;
+        let c = s.planner.safety_distance_nm;
+        let t = std::time::Instant::now();
+        let p = shortest_safe_path(&s.obstacles, s.ship.position, s.goal.position, c);
+        let dt = t.elapsed().as_secs_f64();
+        if dt > worst.0 {
+            worst = (dt, i);
+        }
+        let ok = match (&p, g.feasibility) {
+            (GuidePath::Path(pts), Feasibility::Feasible) => path_clearance(&s.obstacles, pts) >= c,
+            (GuidePath::Unreachable { reason }, Feasibility::Infeasible) => {
+                reason.contains("separated")
+            }
+            _ => false,
+        };
+        if !ok {
+            bad += 1;
+            let r = match &p {
+                GuidePath::Path(_) => "path".to_string(),
+                GuidePath::Unreachable { reason } => reason.clone(),
+            };
+            println!(
+                "BAD i={i} {:?} seed={} {:?}: {r}",
+                g.category, g.seed, g.feasibility
+            );
+        }
+    }
+    println!(
+        "base {base}: {bad} bad of {n}; slowest {:.4}s at {}",
+        worst.0, worst.1
+    );
 }

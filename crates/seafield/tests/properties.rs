@@ -1,29 +1,12 @@
 //! Property tests of the planner's invariants on generated scenarios. Clearance is checked
 //! with `geo`'s Euclidean distances, independently of seafield's own geometry.
 
-use geo::{Distance, Euclidean, Line, LineString, Polygon as GeoPolygon, coord};
+mod common;
+
+use common::geo_clearance;
 use proptest::prelude::*;
 use seafield::units::turn_deg;
 use seafield::{Circle, Goal, Obstacle, Outcome, PlannerConfig, Polygon, Scenario, Ship, Vec2};
-
-/// Smallest distance from segment `a`–`b` to the obstacle, computed with `geo`.
-fn geo_clearance(o: &Obstacle, a: Vec2, b: Vec2) -> f64 {
-    let line = Line::new(coord! { x: a.x, y: a.y }, coord! { x: b.x, y: b.y });
-    match o {
-        Obstacle::Circle(c) => {
-            let center = geo::Point::new(c.center.x, c.center.y);
-            (Euclidean.distance(&line, &center) - c.radius_nm).max(0.0)
-        }
-        Obstacle::Polygon(p) => {
-            let ring: LineString = p
-                .vertices()
-                .iter()
-                .map(|v| coord! { x: v.x, y: v.y })
-                .collect();
-            Euclidean.distance(&line, &GeoPolygon::new(ring, vec![]))
-        }
-    }
-}
 
 fn obstacle() -> impl Strategy<Value = Obstacle> {
     prop_oneof![
