@@ -32,7 +32,7 @@ const CHUNK: usize = 512;
 /// Failing cases listed in the text output, per kind.
 const LISTED: usize = 10;
 
-const BENCH_LONG_ABOUT: &str = "\
+pub const BENCH_LONG_ABOUT: &str = "\
 Plans many scenarios in parallel and checks every result: against the ground truth of
 whether a safe route exists, and with an independent safety check of the route.
 
@@ -82,7 +82,7 @@ failing scenarios, up to 10 of each kind, with how to get each one back.
 and in total (the columns above), and one row per scenario (category, index and seed or
 file, name, feasibility and where it came from, status, reason, steps, length_nm,
 length_ratio, min_clearance_nm, checked_min_clearance_nm, safety_violation,
-max_course_change_deg, escapes, plan_time_us, failure).
+max_course_change_deg, escapes, max_turn_rate_deg_per_min, plan_time_us, failure).
 
 Exit codes:
   0   no safety violation, no wrong claim, and every feasible scenario reached
@@ -98,7 +98,7 @@ Examples:
 
 /// Arguments of `seafield bench`.
 #[derive(Args, Debug)]
-#[command(long_about = BENCH_LONG_ABOUT, after_help = format!("{CATEGORIES_HELP}\n\n{BENCH_AFTER_HELP}"))]
+#[command(after_help = format!("{CATEGORIES_HELP}\n\n{BENCH_AFTER_HELP}"))]
 #[command(group = clap::ArgGroup::new("source").required(true).args(["path", "random"]))]
 pub struct BenchArgs {
     /// Directory of scenario files (.toml, .json; searched recursively), or one file
@@ -186,6 +186,8 @@ struct Row {
     safety_violation: bool,
     max_course_change_deg: f64,
     escapes: usize,
+    /// The ship's turn-rate limit, degrees per minute; `null` for none.
+    max_turn_rate_deg_per_min: Option<f64>,
     plan_time_us: f64,
     failure: Option<Failure>,
 }
@@ -668,6 +670,7 @@ fn evaluate(case: &Case, plan: &Plan, time: Duration) -> Row {
         safety_violation: violation,
         max_course_change_deg: m.max_course_change_deg,
         escapes: plan.escapes.len(),
+        max_turn_rate_deg_per_min: s.ship.max_turn_rate_deg_per_min,
         plan_time_us: time.as_secs_f64() * 1e6,
         failure,
     }
@@ -890,6 +893,9 @@ fn failures(rows: &[Row]) -> String {
                 count(r.steps, "step", "steps"),
                 count(r.escapes, "escape", "escapes")
             );
+            if let Some(rate) = r.max_turn_rate_deg_per_min {
+                detail += &format!(", turn limit {rate:.0} deg/min");
+            }
             if kind == Failure::SafetyViolation {
                 if let Some(c) = r.checked_min_clearance_nm {
                     detail += &format!(", clearance {c:.6} Nm");

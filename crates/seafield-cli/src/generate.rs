@@ -27,9 +27,11 @@ proven on a grid, independently of the planner):
                 coasts that the track needs (a quarter: a harbour, the goal in a bay
                 behind such a passage), plus up to 3 circles                  feasible
   enclosed      the goal enclosed 2.3-5 Nm away by a ring of circles, two C-shaped
-                polygons, or a bay, with gaps narrower than 2*safety          infeasible";
+                polygons, or a bay, with gaps narrower than 2*safety          infeasible
+The ground truth is that of a ship that can turn on the spot: with a turn-rate limit, a
+feasible scenario may have no route the ship can follow (a tight bend in a channel).";
 
-const GENERATE_LONG_ABOUT: &str = "\
+pub const GENERATE_LONG_ABOUT: &str = "\
 Writes N seeded random scenarios, with a known answer, as scenario files in DIR.
 
 Without --category the scenarios cycle through the five categories (index % 5, in the
@@ -57,7 +59,7 @@ Examples:
 
 /// Arguments of `seafield generate`.
 #[derive(Args, Debug)]
-#[command(long_about = GENERATE_LONG_ABOUT, after_help = format!("{CATEGORIES_HELP}\n\n{GENERATE_AFTER_HELP}"))]
+#[command(after_help = format!("{CATEGORIES_HELP}\n\n{GENERATE_AFTER_HELP}"))]
 pub struct GenerateArgs {
     /// Number of scenarios to write
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]

@@ -140,8 +140,10 @@ enum Command {
     #[command(long_about = PLAN_LONG_ABOUT, after_help = PLAN_AFTER_HELP)]
     Plan(PlanArgs),
     /// Write seeded random scenarios (five categories) with their ground truth
+    #[command(long_about = generate::GENERATE_LONG_ABOUT)]
     Generate(generate::GenerateArgs),
     /// Plan many scenarios in parallel and check them: reached, safe, unreachable when so
+    #[command(long_about = bench::BENCH_LONG_ABOUT)]
     Bench(bench::BenchArgs),
 }
 

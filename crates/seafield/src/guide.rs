@@ -10,11 +10,15 @@
 //! 2. **Separation test** (exact, `O(n log n)`). The obstacles inflated by the clearance
 //!    are split into convex pieces (circles, and one capsule per polygon edge). Two
 //!    overlapping pieces are joined by a short polyline inside their union, and every
-//!    polyline is counted as it crosses the start–goal segment. A weighted union-find looks
-//!    for a cycle of overlapping pieces that winds around the goal but not the start (or
-//!    the reverse). If it finds one, the goal is enclosed and the answer is
-//!    [`GuidePath::Unreachable`]. Otherwise a path exists (nerve theorem), so the search
-//!    below never has to exhaust a large graph to prove that none does.
+//!    polyline is counted as it crosses the start–goal segment, with exact orientation
+//!    predicates (obstacles dead on the straight track put polyline vertices on that
+//!    segment's line). A weighted union-find looks for a cycle of overlapping pieces that
+//!    winds around the goal but not the start (or the reverse). If it finds one, the goal
+//!    is enclosed and the answer is [`GuidePath::Unreachable`]. Otherwise a path exists
+//!    (nerve theorem), so the search below never has to exhaust a large graph to prove
+//!    that none does. Pieces that only just touch (within rounding) are not counted as
+//!    overlapping, so a claimed separation is certain; such a hair-thin gap is then left
+//!    to the search, which finds it closed.
 //! 3. **Visibility graph.** Circles of radius `r + c` are replaced by circumscribed regular
 //!    polygons: 24 to 128 sides by size, so that a vertex lies at most about 1 % of the
 //!    clearance outside the inflated circle. Polygon obstacles get circumscribed arcs at
@@ -67,6 +71,8 @@ use std::fmt;
 use std::sync::OnceLock;
 use std::sync::atomic::{AtomicU8, Ordering};
 
+use geo::Coord;
+use geo::kernels::{Kernel, Orientation, RobustKernel};
 use pathfinding::prelude::astar;
 use rstar::{AABB, RTree, RTreeObject, SelectionFunction};
 
@@ -401,7 +407,7 @@ impl Guide {
 
     fn topology(&self) -> &Topology {
         self.topology
-            .get_or_init(|| Topology::new(&self.primitives, self.check))
+            .get_or_init(|| Topology::new(&self.primitives, self.check, self.scale))
     }
 
     /// Drops every waypoint whose neighbours see each other safely.
@@ -1353,7 +1359,8 @@ struct Topology {
 }
 
 impl Topology {
-    fn new(primitives: &[Primitive], clearance: f64) -> Topology {
+    /// `scale` is the largest coordinate magnitude (at least 1), for the rounding slack.
+    fn new(primitives: &[Primitive], clearance: f64, scale: f64) -> Topology {
         let anchors = primitives
             .iter()
             .map(|p| match p.shape {
@@ -1371,6 +1378,10 @@ impl Topology {
             .collect();
         let tree = RTree::bulk_load(boxes);
         let reach = 2.0 * clearance;
+        // Two pieces overlap when their cores are closer than `reach`. Closer by less than
+        // the rounding of the distance is not certain: such pairs are left out, which can
+        // only hide a barrier (the search then decides), never invent one.
+        let slack = (1e-9 * reach + 1e-13 * scale).min(0.5 * reach);
         let mut pairs = Vec::new();
         for (i, p) in primitives.iter().enumerate() {
             let e = p.envelope();
@@ -1385,7 +1396,7 @@ impl Topology {
                     continue;
                 }
                 let (a, b, d) = core_closest(&p.shape, &primitives[j].shape);
-                if d < reach {
+                if d < reach - slack {
                     pairs.push((i as u32, j as u32, (a + b) * 0.5));
                 }
             }
@@ -1444,19 +1455,45 @@ fn find(parent: &mut [u32], pot: &mut [i64], path: &mut Vec<u32>, x: u32) -> (u3
 }
 
 /// Signed number of times segment `a`–`b` crosses segment `s`–`g` (+1 from right to left).
+///
+/// Summed over a closed polyline this is the polyline's winding number around `g` less
+/// the one around `s`, whatever its vertices, provided it passes through neither. That
+/// takes exact predicates and one consistent rule for vertices on the line through `s`
+/// and `g`: a vertex on it counts as being on the right (the line is moved an
+/// infinitesimal distance to the left). The generator puts obstacles dead on the straight
+/// track, so centres on that line, and segments along it, are common; with rounded
+/// cross products their sides, and so the counts of one cycle, were inconsistent.
 fn crossings(a: Vec2, b: Vec2, s: Vec2, g: Vec2) -> i64 {
-    let sg = g - s;
-    let (sa, sb) = (sg.cross(a - s) > 0.0, sg.cross(b - s) > 0.0);
+    let (sa, sb) = (left_of(s, g, a), left_of(s, g, b));
     if sa == sb {
         return 0;
     }
-    let ab = b - a;
-    let (o1, o2) = (ab.cross(s - a), ab.cross(g - a));
-    if (o1 < 0.0 && o2 > 0.0) || (o1 > 0.0 && o2 < 0.0) {
-        if sb { 1 } else { -1 }
-    } else {
-        0
+    // Both ends are off the shifted line, so it meets the open segment `a`–`b` at one
+    // point; that point lies within `s`–`g` when `s` and `g` are strictly on opposite
+    // sides of line `a`–`b`. (A point on the true line, between `s` and `g`, is the
+    // limit of the crossing: `s` and `g` are then strictly on opposite sides as well.)
+    match (orientation(a, b, s), orientation(a, b, g)) {
+        (Orientation::CounterClockwise, Orientation::Clockwise)
+        | (Orientation::Clockwise, Orientation::CounterClockwise) => {
+            if sb {
+                1
+            } else {
+                -1
+            }
+        }
+        _ => 0,
     }
+}
+
+/// Exact orientation of `p`, `q`, `r` (counter-clockwise: `r` left of `p`→`q`).
+fn orientation(p: Vec2, q: Vec2, r: Vec2) -> Orientation {
+    let c = |v: Vec2| Coord { x: v.x, y: v.y };
+    RobustKernel::orient2d(c(p), c(q), c(r))
+}
+
+/// True when `p` is strictly left of the directed line `s`→`g`, exactly.
+fn left_of(s: Vec2, g: Vec2, p: Vec2) -> bool {
+    orientation(s, g, p) == Orientation::CounterClockwise
 }
 
 /// Closest points of two primitives' cores (a common point when they overlap) and their
@@ -1959,5 +1996,104 @@ mod tests {
             }
         }
         assert_eq!(found, 20);
+    }
+
+    /// Signed crossings of the closed polygon `poly` with segment `s`–`g`.
+    fn cycle_crossings(poly: &[Vec2], s: Vec2, g: Vec2) -> i64 {
+        (0..poly.len())
+            .map(|k| crossings(poly[k], poly[(k + 1) % poly.len()], s, g))
+            .sum()
+    }
+
+    #[test]
+    fn crossings_of_a_cycle_with_vertices_on_the_track_line_cancel() {
+        // Start, goal and three circle centres of `CircleField` #14915911161672399116: the
+        // first and last centres lie on the line through start and goal (within 2e-15 Nm),
+        // so the triangle's edges run along it or end on it. The triangle encloses neither
+        // endpoint; the rounded cross products counted it as winding once.
+        let s = Vec2::new(-12.195424756518612, -2.4452420940756845);
+        let g = Vec2::new(5.920936162879251, 3.127264940048124);
+        let tri = [
+            Vec2::new(-2.4027859903671906, 0.5669273283485863),
+            Vec2::new(0.9698636856031684, 1.2469669805115107),
+            Vec2::new(0.11901272534807994, 1.3426206999087067),
+        ];
+        assert_eq!(cycle_crossings(&tri, s, g), 0);
+        // Random polygons with most vertices (rounded) on the track line, between start
+        // and goal: they enclose neither, so every sum is 0.
+        let mut seed = 12345u64;
+        for _ in 0..2000 {
+            let n = 3 + (rng(&mut seed) * 6.0) as usize;
+            let poly: Vec<Vec2> = (0..n)
+                .map(|_| {
+                    let t = 0.2 + 0.6 * rng(&mut seed);
+                    let on = s + (g - s) * t;
+                    if rng(&mut seed) < 0.7 {
+                        on
+                    } else {
+                        on + Vec2::new(-(g - s).y, (g - s).x) * ((rng(&mut seed) - 0.5) * 1e-3)
+                    }
+                })
+                .collect();
+            assert_eq!(cycle_crossings(&poly, s, g), 0, "{poly:?}");
+        }
+        // A square around the goal winds once, whichever way round; around both, not at all.
+        let sq = |c: Vec2, h: f64| {
+            [
+                c + Vec2::new(-h, -h),
+                c + Vec2::new(h, -h),
+                c + Vec2::new(h, h),
+                c + Vec2::new(-h, h),
+            ]
+        };
+        assert_eq!(cycle_crossings(&sq(g, 1.0), s, g).abs(), 1);
+        let mut rev = sq(g, 1.0);
+        rev.reverse();
+        assert_eq!(
+            cycle_crossings(&rev, s, g),
+            -cycle_crossings(&sq(g, 1.0), s, g)
+        );
+        assert_eq!(cycle_crossings(&sq((s + g) * 0.5, 20.0), s, g), 0);
+    }
+
+    #[test]
+    fn circles_dead_on_the_track_do_not_separate() {
+        // A chain of overlapping circles centred exactly on the track (as the generator
+        // makes them), plus one off it that closes a small triangle: nothing encloses the
+        // start or the goal.
+        let (s, g) = (Vec2::new(-12.3, -2.7), Vec2::new(6.1, 3.3));
+        let mut obs = Vec::new();
+        for k in 0..12 {
+            let p = s + (g - s) * (0.3 + 0.03 * k as f64);
+            obs.push(circle(p.x, p.y, 0.3));
+        }
+        let mid = s + (g - s) * 0.45;
+        obs.push(circle(mid.x + 0.2, mid.y + 1.5, 0.4));
+        let guide = Guide::new(&obs, 1.0);
+        assert!(!guide.topology().separates(s, g));
+        assert!(!guide.topology().separates(g, s));
+        let (p, stats) = solve(&obs, s, g, 1.0);
+        assert!(!stats.separated);
+        assert!(p.len() >= 3);
+    }
+
+    #[test]
+    fn touching_within_rounding_is_not_a_barrier_but_the_gap_stays_closed() {
+        // Ring of circles around the goal whose inflated discs touch exactly (surface gap
+        // 2c): the separation test does not claim it, and the search finds no path.
+        let c = 1.0;
+        let (n, radius) = (20, 10.0);
+        let step = TAU / n as f64;
+        let chord = 2.0 * radius * (step / 2.0).sin();
+        let r = (chord - 2.0 * c) / 2.0;
+        let obs = ring(n, radius, r, None, None);
+        let (s, g) = (Vec2::new(-20.0, 0.3), Vec2::new(0.0, 0.0));
+        let (p, stats) = Guide::new(&obs, c).path_with_stats(s, g);
+        assert!(!stats.separated, "{p:?} {stats:?}");
+        assert!(!p.is_path(), "{p:?}");
+        // Slightly more overlap is a certain barrier.
+        let obs = ring(n, radius, r + 1e-6, None, None);
+        let (p, stats) = Guide::new(&obs, c).path_with_stats(s, g);
+        assert!(!p.is_path() && stats.separated, "{p:?} {stats:?}");
     }
 }

@@ -311,6 +311,8 @@ pub struct Steps<'p, 'a> {
     rng: u64,
     /// Obstacle nearest the ship after the last step: (clearance, nearest point).
     scratch: Vec<Nearest>,
+    /// The nearby primitives a single step could come too close to.
+    close: Vec<Primitive>,
 }
 
 impl<'p, 'a> Steps<'p, 'a> {
@@ -333,6 +335,7 @@ impl<'p, 'a> Steps<'p, 'a> {
             since_progress: 0,
             rng: s.planner.seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1,
             scratch: Vec::new(),
+            close: Vec::new(),
         };
         steps.pending.push_back(steps.point());
         if s.planner.follow_guide && steps.reference() {
@@ -408,6 +411,28 @@ impl<'p, 'a> Steps<'p, 'a> {
         force
     }
 
+    /// True when a step from the ship's position to `b` keeps the safety distance: only the
+    /// primitives within one step of the safety distance can break it.
+    fn step_safe(&self, b: Vec2) -> bool {
+        let min = self.planner.safety_nm() + CLEARANCE_SLACK_NM;
+        self.close
+            .iter()
+            .all(|q| q.segment_clearance_nm(self.position, b) >= min)
+    }
+
+    /// Gathers the primitives that a step from the ship's position could come too near.
+    fn gather_close(&mut self) {
+        let reach = self.planner.safety_nm() + self.planner.step_nm + 1e-6;
+        let p = self.position;
+        self.close.clear();
+        self.close.extend(
+            self.nearby
+                .prims
+                .iter()
+                .filter(|q| q.nearest(p).clearance_nm < reach),
+        );
+    }
+
     /// True when segment `a`–`b` keeps the safety distance from all nearby primitives.
     fn segment_safe(&self, a: Vec2, b: Vec2) -> bool {
         let min = self.planner.safety_nm() + CLEARANCE_SLACK_NM;
@@ -473,7 +498,7 @@ impl<'p, 'a> Steps<'p, 'a> {
 
     fn admissible(&self, course_deg: f64) -> Option<Vec2> {
         let to = self.position + course_to_unit(course_deg) * self.planner.step_nm;
-        (self.segment_safe(self.position, to) && self.state_safe(to, course_deg)).then_some(to)
+        (self.step_safe(to) && self.state_safe(to, course_deg)).then_some(to)
     }
 
     /// The admissible course nearest to `desired_deg` within the turn limit, and where
@@ -488,8 +513,11 @@ impl<'p, 'a> Steps<'p, 'a> {
         if let Some(to) = self.admissible(c) {
             return Some((c, to));
         }
+        // Outwards from the wanted course in coarse increments, then a bisection back
+        // towards it: the first admissible course found is refined to within a fraction of
+        // a degree of the boundary of the admissible set.
         let span = hi - lo;
-        let inc = (span / 360.0).clamp(0.05, 1.0);
+        let inc = (span / 72.0).clamp(0.05, 5.0);
         let mut k = 1;
         loop {
             let d = k as f64 * inc;
@@ -497,14 +525,24 @@ impl<'p, 'a> Steps<'p, 'a> {
                 break;
             }
             let mut any = false;
-            for off in [want + d, want - d] {
+            for sign in [1.0, -1.0] {
+                let off = want + sign * d;
                 if off < lo - 1e-9 || off > hi + 1e-9 {
                     continue;
                 }
                 any = true;
                 let c = normalize_course_deg(self.course_deg + off);
                 if let Some(to) = self.admissible(c) {
-                    return Some((c, to));
+                    let (mut bad, mut good) = (want + sign * (d - inc), (off, c, to));
+                    for _ in 0..6 {
+                        let mid = 0.5 * (bad + good.0);
+                        let cm = normalize_course_deg(self.course_deg + mid);
+                        match self.admissible(cm) {
+                            Some(tm) => good = (mid, cm, tm),
+                            None => bad = mid,
+                        }
+                    }
+                    return Some((good.1, good.2));
                 }
             }
             if !any {
@@ -870,6 +908,7 @@ impl<'p, 'a> Steps<'p, 'a> {
             return;
         }
         self.refresh_nearby();
+        self.gather_close();
         // The last step lands on the goal when it is within reach, turnable and safe.
         let to_goal = goal - self.position;
         if to_goal.norm() <= pl.step_nm {

@@ -550,70 +550,99 @@ fn stress_random_fields_agree_with_a_grid() {
     println!("paths {paths}, unreachable {unreachable}");
 }
 
+/// `CircleField` seeds whose obstacles lie dead on the straight track (centres on the line
+/// through start and goal, within rounding), which the separation test, with rounded cross
+/// products, claimed to be enclosed.
+const ON_TRACK_SEEDS: [u64; 10] = [
+    14915911161672399116,
+    4923270084832548438,
+    11848789707788836170,
+    5714186856534029326,
+    5818935556554305296,
+    12407914350990318149,
+    3440886946190437306,
+    13334086948361812053,
+    3881964435971773917,
+    1867872395487916378,
+];
+
 #[test]
-fn zz_debug_repro() {
-    use seafield::generate::{Category, generate};
-    let g = generate(Category::CircleField, 14915911161672399116);
-    let s = &g.scenario;
-    println!("{:?}", g.feasibility);
-    for o in &s.obstacles {
-        if let Obstacle::Circle(c) = o {
-            println!("C {} {} {}", c.center.x, c.center.y, c.radius_nm);
+fn circle_fields_with_obstacles_dead_on_the_track_are_not_claimed_separated() {
+    use seafield::generate::{Category, Feasibility, generate};
+    for seed in ON_TRACK_SEEDS {
+        let g = generate(Category::CircleField, seed);
+        assert_eq!(g.feasibility, Feasibility::Feasible);
+        let s = &g.scenario;
+        let (start, goal) = (s.ship.position, s.goal.position);
+        for c in [1.0, 0.998, 0.99, 0.95] {
+            let (p, stats) = Guide::new(&s.obstacles, c).path_with_stats(start, goal);
+            assert!(!stats.separated, "seed {seed}, c {c}: {p:?}");
+            let pts = p
+                .points()
+                .unwrap_or_else(|| panic!("seed {seed}, c {c}: {p:?}"));
+            assert_eq!((pts[0], pts[pts.len() - 1]), (start, goal));
+            let cl = path_clearance(&s.obstacles, pts);
+            assert!(cl >= c, "seed {seed}, c {c}: clearance {cl}");
+            // The one-shot function agrees.
+            assert!(shortest_safe_path(&s.obstacles, start, goal, c).is_path());
         }
     }
-    println!(
-        "S {} {} {} {}",
-        s.ship.position.x, s.ship.position.y, s.goal.position.x, s.goal.position.y
-    );
-    let p = shortest_safe_path(&s.obstacles, s.ship.position, s.goal.position, 1.0);
-    println!("{p:?}");
+}
+
+/// Checks the guide against a generated scenario's ground truth (proven by a conservative
+/// grid): a path only for a feasible scenario, and then safe by brute force; unreachable
+/// only for an infeasible one, and then proven by the separation test.
+fn agrees_with_ground_truth(g: &seafield::generate::Generated) -> Result<(), String> {
+    use seafield::generate::Feasibility;
+    let s = &g.scenario;
+    let c = s.planner.safety_distance_nm;
+    let (p, stats) = Guide::new(&s.obstacles, c).path_with_stats(s.ship.position, s.goal.position);
+    let what = format!("{:?} #{} ({:?})", g.category, g.seed, g.feasibility);
+    match (&p, g.feasibility) {
+        (GuidePath::Path(pts), Feasibility::Feasible) => {
+            let cl = path_clearance(&s.obstacles, pts);
+            if cl < c
+                || pts.first() != Some(&s.ship.position)
+                || pts.last() != Some(&s.goal.position)
+            {
+                return Err(format!("{what}: bad path, clearance {cl} < {c}: {pts:?}"));
+            }
+        }
+        (GuidePath::Unreachable { .. }, Feasibility::Infeasible) => {
+            if !stats.separated {
+                return Err(format!(
+                    "{what}: unreachable, but not proven by separation: {p:?}"
+                ));
+            }
+        }
+        _ => return Err(format!("{what}: the guide says {p:?} ({stats:?})")),
+    }
+    Ok(())
 }
 
 #[test]
-#[ignore]
-fn zz_scan() {
-    use seafield::generate::{Feasibility, generate_mixed};
-    let base: u64 = std::env::var("BASE")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(1);
-    let n: u64 = std::env::var("N")
-        .ok()
-        .and_then(|v| v.parse().ok())
-        .unwrap_or(5000);
-    let mut bad = 0;
-    let mut worst = (0.0f64, 0u64);
-    for i in 0..n {
-        let g = generate_mixed(i, base);
-        let s = &g.scenario;
-        let c = s.planner.safety_distance_nm;
-        let t = std::time::Instant::now();
-        let p = shortest_safe_path(&s.obstacles, s.ship.position, s.goal.position, c);
-        let dt = t.elapsed().as_secs_f64();
-        if dt > worst.0 {
-            worst = (dt, i);
-        }
-        let ok = match (&p, g.feasibility) {
-            (GuidePath::Path(pts), Feasibility::Feasible) => path_clearance(&s.obstacles, pts) >= c,
-            (GuidePath::Unreachable { reason }, Feasibility::Infeasible) => {
-                reason.contains("separated")
+fn generated_scenarios_agree_with_their_ground_truth() {
+    use seafield::generate::generate_mixed;
+    // 400 of the mixed sequence (80 of each category), which includes five of the
+    // on-track circle fields above; the stress test below runs many more.
+    let failures: Vec<String> = (0..400)
+        .filter_map(|i| agrees_with_ground_truth(&generate_mixed(i, 1)).err())
+        .collect();
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
+}
+
+/// `cargo test --release -p seafield --test guide -- --ignored`.
+#[test]
+#[ignore = "slow stress test; run in release"]
+fn stress_generated_scenarios_agree_with_their_ground_truth() {
+    use seafield::generate::generate_mixed;
+    let mut failures = Vec::new();
+    for base in 1..=4 {
+        for i in 0..5000 {
+            if let Err(e) = agrees_with_ground_truth(&generate_mixed(i, base)) {
+                failures.push(e);
             }
-            _ => false,
-        };
-        if !ok {
-            bad += 1;
-            let r = match &p {
-                GuidePath::Path(_) => "path".to_string(),
-                GuidePath::Unreachable { reason } => reason.clone(),
-            };
-            println!(
-                "BAD i={i} {:?} seed={} {:?}: {r}",
-                g.category, g.seed, g.feasibility
-            );
         }
     }
-    println!(
-        "base {base}: {bad} bad of {n}; slowest {:.4}s at {}",
-        worst.0, worst.1
-    );
+    assert!(failures.is_empty(), "{}", failures.join("\n"));
 }
