@@ -376,12 +376,12 @@ mod tests {
                 max_turn_rate_deg_per_min: Some(1.0 / 3.0),
             },
             goal: Goal {
-                position: Vec2::new(1e6, 123456789.0),
+                position: Vec2::new(1e6, -123456.789),
                 radius_nm: 0.30000000000000004,
             },
             obstacles: vec![
                 Obstacle::Circle(Circle {
-                    center: Vec2::new(5e5, 1.5e8),
+                    center: Vec2::new(5e5, 1.5e5),
                     radius_nm: 0.0,
                 }),
                 Obstacle::Polygon(Polygon::new(vec![
@@ -397,9 +397,9 @@ mod tests {
                 radius_nm: 2.2250738585072014e-308,
             }],
             planner: PlannerConfig {
-                attraction: 2.5,
+                attraction: 2.5e300,
                 repulsion: 1e-300,
-                detection_range_nm: 1e300,
+                detection_range_nm: 1e6,
                 safety_distance_nm: 0.0,
                 time_step_s: 7.0,
                 max_steps: 123,
@@ -498,15 +498,19 @@ mod tests {
                 Ok(a.to_bits())
             );
             s.ship.course_deg = a;
-            s.vessels[0].position = Vec2::new(a, b);
+            s.vessels[0].course_deg = b;
+            // Positions must lie within 1e6 Nm of the origin.
+            if a.abs() <= 1e6 && b.abs() <= 1e6 {
+                s.vessels[0].position = Vec2::new(a, b);
+            }
             let toml = scenario_to_toml(&s);
             let back = parse_scenario(&toml, Format::Toml).unwrap();
             assert_eq!(back.ship.course_deg.to_bits(), a.to_bits(), "TOML {a:?}");
-            assert_eq!(back.vessels[0].position, s.vessels[0].position, "TOML");
+            assert_eq!(back.vessels[0], s.vessels[0], "TOML");
             if exact_json {
                 let back = parse_scenario(&scenario_to_json(&s), Format::Json).unwrap();
                 assert_eq!(back.ship.course_deg.to_bits(), a.to_bits(), "JSON {a:?}");
-                assert_eq!(back.vessels[0].position, s.vessels[0].position, "JSON");
+                assert_eq!(back.vessels[0], s.vessels[0], "JSON");
             }
         }
     }

@@ -652,17 +652,10 @@ impl<'p, 'a> Steps<'p, 'a> {
                 progress_nm,
                 ..
             } => {
+                // Progress along a guide is the length of it still ahead.
                 let total = *cum.last().unwrap_or(&0.0);
-                let remaining = total
-                    - project_on_path(
-                        path,
-                        cum,
-                        self.position,
-                        *progress_nm,
-                        self.planner.projection_window_nm(),
-                    )
-                    .0;
-                remaining
+                let window = self.planner.projection_window_nm();
+                total - project_on_path(path, cum, self.position, *progress_nm, window).0
             }
             _ => d,
         };
