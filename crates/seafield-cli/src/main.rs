@@ -81,7 +81,7 @@ Scenario file (TOML; JSON with the same keys when the name ends in .json):
   radius = 0.2                       # optional, Nm: reached within this distance
   [planner]                          # optional; these are the defaults
   attraction = 1.0                   # kp
-  repulsion = 1.0                    # ko
+  repulsion = 0.3                    # ko
   detection_range = 1.5              # Nm, must exceed safety_distance
   safety_distance = 1.0              # Nm, no route comes closer to an obstacle
   time_step = 30.0                   # s

@@ -17,7 +17,7 @@
 //! radius = 0.2                        # optional: d1, Nm
 //! [planner]                           # every key optional, defaults from PlannerConfig
 //! attraction = 1.0                    # kp
-//! repulsion = 1.0                     # ko
+//! repulsion = 0.3                     # ko
 //! detection_range = 1.5               # Nm, > safety_distance
 //! safety_distance = 1.0               # Nm
 //! time_step = 30.0                    # s

@@ -302,7 +302,10 @@ mod tests {
 
     #[test]
     fn safety_boundary_reference_shifts_rho() {
-        let f = FieldParams::new(&PlannerConfig::default());
+        let f = FieldParams::new(&PlannerConfig {
+            repulsion: 1.0,
+            ..PlannerConfig::default()
+        });
         // clearance 1.25: rho = 0.25, rho0 = 0.5: 1 * (4 - 2) / 0.0625 = 32.
         assert!((f.repulsion_magnitude(1.25) - 32.0).abs() < 1e-9);
         assert_eq!(f.repulsion_magnitude(1.0), MAX_REPULSION);

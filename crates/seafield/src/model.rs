@@ -154,7 +154,7 @@ impl Default for PlannerConfig {
     fn default() -> Self {
         PlannerConfig {
             attraction: 1.0,
-            repulsion: 1.0,
+            repulsion: 0.3,
             detection_range_nm: 1.5,
             safety_distance_nm: 1.0,
             time_step_s: 30.0,

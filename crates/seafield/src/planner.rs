@@ -155,19 +155,28 @@ impl<'a> Planner<'a> {
         self.guides(&obstacles)
     }
 
-    /// The guides over `obstacles`.
-    ///
-    /// The guide keeps a hair less than the safety distance, so that a point of a route
-    /// (at the safety distance or more) is never inside its inflated shapes; the step
-    /// checks still hold the full distance. A ship with a turn-rate limit also gets a wide
-    /// guide, keeping one turning radius more, so that it has room to follow its bends.
+    /// The guides over `obstacles`, from the widest clearance to the narrowest, each built
+    /// only when the one before it finds no path:
+    /// 1. for a ship with a turn-rate limit, one turning radius more than the safety
+    ///    distance, so that it has room to follow the bends;
+    /// 2. the safety distance itself;
+    /// 3. a hair less ([`GUIDE_SLACK`]), so that a point of a route at exactly the safety
+    ///    distance is never inside the guide's inflated shapes. Its "unreachable" is the
+    ///    proof that no route keeps the safety distance.
     fn guides(&self, obstacles: &[crate::obstacle::Obstacle]) -> Guides {
         let s = self.safety_nm();
-        let plain = s * (1.0 - GUIDE_SLACK) - 1e-6;
+        let mut clearances = Vec::with_capacity(3);
+        if self.orbit_radius_nm > 0.0 {
+            clearances.push(s + self.orbit_radius_nm);
+        }
+        clearances.push(s);
+        clearances.push((s * (1.0 - GUIDE_SLACK) - 1e-6).max(0.0));
         Guides {
-            plain: Guide::new(obstacles, plain.max(0.0)),
-            wide: (self.orbit_radius_nm > 0.0)
-                .then(|| Guide::new(obstacles, s + self.orbit_radius_nm)),
+            obstacles: obstacles.to_vec(),
+            levels: clearances
+                .into_iter()
+                .map(|c| (c, std::sync::OnceLock::new()))
+                .collect(),
         }
     }
 
@@ -182,7 +191,11 @@ impl<'a> Planner<'a> {
     /// on demand, reusing the guide's graph.
     pub fn shortest_safe_path(&self) -> GuidePath {
         let s = self.scenario;
-        self.guide().plain.path(s.ship.position, s.goal.position)
+        self.guide().path_within(
+            s.ship.position,
+            s.goal.position,
+            s.planner.safety_distance_nm,
+        )
     }
 
     /// Fills [`Plan::guide`] with the start-to-goal shortest safe path when the plan did
@@ -229,21 +242,33 @@ impl<'a> Planner<'a> {
     }
 }
 
-/// The guides of a set of obstacles: see [`Planner::guides`].
+/// The guides of a set of obstacles at decreasing clearances: see [`Planner::guides`].
 #[derive(Debug)]
 struct Guides {
-    plain: Guide,
-    wide: Option<Guide>,
+    obstacles: Vec<crate::obstacle::Obstacle>,
+    levels: Vec<(f64, std::sync::OnceLock<Guide>)>,
 }
 
 impl Guides {
-    /// The wide guide's path when it has one, else the plain guide's answer (whose
-    /// "unreachable" is a proof for the safety distance).
+    /// The path of the widest guide that has one, else the narrowest guide's answer.
     fn path(&self, from: Vec2, to: Vec2) -> GuidePath {
-        if let Some(GuidePath::Path(p)) = self.wide.as_ref().map(|w| w.path(from, to)) {
-            return GuidePath::Path(p);
+        self.path_within(from, to, f64::INFINITY)
+    }
+
+    /// As [`Guides::path`], starting from the widest level whose clearance is at most
+    /// `max_clearance_nm`.
+    fn path_within(&self, from: Vec2, to: Vec2, max_clearance_nm: f64) -> GuidePath {
+        let mut last = GuidePath::Unreachable {
+            reason: "no guide".into(),
+        };
+        for (c, guide) in self.levels.iter().filter(|(c, _)| *c <= max_clearance_nm) {
+            let g = guide.get_or_init(|| Guide::new(&self.obstacles, *c));
+            last = g.path(from, to);
+            if last.is_path() {
+                return last;
+            }
         }
-        self.plain.path(from, to)
+        last
     }
 }
 
@@ -313,6 +338,8 @@ pub struct Steps<'p, 'a> {
     scratch: Vec<Nearest>,
     /// The nearby primitives a single step could come too close to.
     close: Vec<Primitive>,
+    /// While following a guide: the course along it for one step.
+    path_hint: Option<f64>,
 }
 
 impl<'p, 'a> Steps<'p, 'a> {
@@ -336,6 +363,7 @@ impl<'p, 'a> Steps<'p, 'a> {
             rng: s.planner.seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1,
             scratch: Vec::new(),
             close: Vec::new(),
+            path_hint: None,
         };
         steps.pending.push_back(steps.point());
         if s.planner.follow_guide && steps.reference() {
@@ -557,7 +585,19 @@ impl<'p, 'a> Steps<'p, 'a> {
                 return Some((c, to));
             }
         }
-        None
+        // Only reached when the state is already unsafe (a turn-limited start too close to
+        // an obstacle): every step is still checked, the room to turn is no longer assured.
+        let mut best: Option<(f64, f64, Vec2)> = None;
+        let n = ((hi - lo) / inc).ceil() as usize;
+        for i in 0..=n {
+            let off = lo + (hi - lo) * i as f64 / n.max(1) as f64;
+            let c = normalize_course_deg(self.course_deg + off);
+            let to = self.position + course_to_unit(c) * self.planner.step_nm;
+            if self.step_safe(to) && best.is_none_or(|b| (off - want).abs() < b.0) {
+                best = Some(((off - want).abs(), c, to));
+            }
+        }
+        best.map(|(_, c, to)| (c, to))
     }
 
     fn next_random(&mut self) -> f64 {
@@ -570,6 +610,33 @@ impl<'p, 'a> Steps<'p, 'a> {
     /// The course the current mode asks for.
     fn desired_course(&mut self) -> f64 {
         let goal = self.planner.scenario.goal.position;
+        self.path_hint = None;
+        if let Mode::Guide {
+            path,
+            cum,
+            progress_nm,
+            ..
+        } = &self.mode
+        {
+            let window = self.planner.projection_window_nm();
+            let (s, _) = project_on_path(path, cum, self.position, *progress_nm, window);
+            let look = (2.0 * self.planner.step_nm).max(self.planner.orbit_radius_nm);
+            let carrot = point_at(path, cum, s + look);
+            // In a passage barely wider than twice the safety distance the course to the
+            // carrot may be refused where the path itself is open: the course to the path
+            // one step ahead is the second choice.
+            let next = point_at(path, cum, s + self.planner.step_nm) - self.position;
+            self.path_hint = (next.norm() > 0.0).then(|| unit_to_course_deg(next));
+            if let Mode::Guide { progress_nm, .. } = &mut self.mode {
+                *progress_nm = s;
+            }
+            let d = carrot - self.position;
+            return if d.norm() > 0.0 {
+                unit_to_course_deg(d)
+            } else {
+                self.course_deg
+            };
+        }
         match self.mode.clone() {
             Mode::Field => {
                 let f = self.force(goal);
@@ -579,31 +646,7 @@ impl<'p, 'a> Steps<'p, 'a> {
                     self.course_deg
                 }
             }
-            Mode::Guide {
-                path,
-                cum,
-                progress_nm,
-                ..
-            } => {
-                let (s, _) = project_on_path(
-                    &path,
-                    &cum,
-                    self.position,
-                    progress_nm,
-                    self.planner.projection_window_nm(),
-                );
-                let look = (2.0 * self.planner.step_nm).max(self.planner.orbit_radius_nm);
-                let carrot = point_at(&path, &cum, s + look);
-                if let Mode::Guide { progress_nm, .. } = &mut self.mode {
-                    *progress_nm = s;
-                }
-                let d = carrot - self.position;
-                if d.norm() > 0.0 {
-                    unit_to_course_deg(d)
-                } else {
-                    self.course_deg
-                }
-            }
+            Mode::Guide { .. } => unreachable!("handled above"),
             Mode::Wall { side, .. } => {
                 self.near_obstacles();
                 let nearest = self
@@ -917,7 +960,18 @@ impl<'p, 'a> Steps<'p, 'a> {
             }
         }
         let desired = self.desired_course();
-        let Some((course, to)) = self.nearest_admissible(desired) else {
+        let hinted = match self.path_hint {
+            Some(h) if self.admissible(desired).is_none() => {
+                let turn_ok = pl
+                    .max_turn_deg
+                    .is_none_or(|t| turn_deg(self.course_deg, h).abs() <= t);
+                turn_ok
+                    .then(|| self.admissible(h).map(|to| (h, to)))
+                    .flatten()
+            }
+            _ => None,
+        };
+        let Some((course, to)) = hinted.or_else(|| self.nearest_admissible(desired)) else {
             self.outcome = Some(Outcome::Stuck {
                 reason: format!(
                     "no course within the turn limit keeps the safety distance at ({:.3}, {:.3}) Nm",
