@@ -340,6 +340,8 @@ pub struct Steps<'p, 'a> {
     close: Vec<Primitive>,
     /// While following a guide: the course along it for one step.
     path_hint: Option<f64>,
+    /// Where the ship stalled while following the global guide.
+    global_stalls: Vec<Vec2>,
 }
 
 impl<'p, 'a> Steps<'p, 'a> {
@@ -364,11 +366,15 @@ impl<'p, 'a> Steps<'p, 'a> {
             scratch: Vec::new(),
             close: Vec::new(),
             path_hint: None,
+            global_stalls: Vec::new(),
         };
         steps.pending.push_back(steps.point());
         if s.planner.follow_guide && steps.reference() {
-            let path = steps.guide.clone().expect("reference() filled it");
-            steps.mode = guide_mode(path, None);
+            // Follow the widest guide the ship has room for (the reference keeps the
+            // safety distance only).
+            if let GuidePath::Path(path) = planner.guide().path(s.ship.position, s.goal.position) {
+                steps.mode = guide_mode(path, None);
+            }
         }
         steps
     }
@@ -686,6 +692,11 @@ impl<'p, 'a> Steps<'p, 'a> {
 
     /// Records progress; returns true on a stall.
     fn stalled(&mut self) -> bool {
+        // Following a wall or moving at random may lead away from the goal for a while:
+        // those escapes end by their own rules, and progress is counted afresh after.
+        if matches!(self.mode, Mode::Wall { .. } | Mode::Random { .. }) {
+            return false;
+        }
         let goal = self.planner.scenario.goal.position;
         let d = self.position.distance(goal);
         let progress = match &self.mode {
@@ -757,18 +768,38 @@ impl<'p, 'a> Steps<'p, 'a> {
             Mode::Guide { leave, .. } => Some(leave.is_some()),
             _ => None,
         };
+        // A stall on the global guide: plan it again from here, without the wide level the
+        // second time; a third stall near the same place ends the plan.
+        let mut max_clearance = f64::INFINITY;
         if following == Some(false) {
-            self.outcome = Some(Outcome::Stuck {
-                reason: "stalled while following the global guide (the turn-rate limit may be too tight for it)"
-                    .into(),
-            });
-            return false;
+            let near = self
+                .global_stalls
+                .iter()
+                .filter(|p| p.distance(stall) < 2.0 * cfg.detection_range_nm)
+                .count();
+            if near >= 2 {
+                let why = match pl.max_turn_deg {
+                    Some(_) => "the turn-rate limit may be too tight for the passage",
+                    None => "no admissible course makes progress along it",
+                };
+                self.outcome = Some(Outcome::Stuck {
+                    reason: format!(
+                        "stalled three times following the global guide near ({:.3}, {:.3}) Nm: {why}",
+                        stall.x, stall.y
+                    ),
+                });
+                return false;
+            }
+            if near == 1 {
+                max_clearance = cfg.safety_distance_nm;
+            }
+            self.global_stalls.push(stall);
         }
         let repeat = self.escapes.iter().any(|e| e.position.distance(stall) < r);
         let global = repeat || following.is_some() || self.escapes.len() >= LOCAL_ESCAPES;
         let local = (!global).then(|| pl.local_guide(stall));
         let guide = local.as_ref().unwrap_or_else(|| pl.guide());
-        let path = match guide.path(stall, goal) {
+        let path = match guide.path_within(stall, goal, max_clearance) {
             GuidePath::Path(p) => p,
             GuidePath::Unreachable { reason } => {
                 self.outcome = Some(Outcome::Unreachable { reason });
@@ -787,10 +818,17 @@ impl<'p, 'a> Steps<'p, 'a> {
             self.outcome = Some(Outcome::Stuck { reason });
             return false;
         }
-        // Withdraw only where the guide can take the ship on from.
+        // Withdraw only where the guide can take the ship on from. The other strategies
+        // start where the ship stalled: following the wall needs the wall at hand.
         let mut path = path;
-        if let Some(k) = self.withdrawal_point(&path, local.is_some().then_some((stall, r / 2.0))) {
-            if let GuidePath::Path(p) = guide.path(self.pending[k].position, goal) {
+        let follows_guide = cfg.escape != EscapeStrategy::WallFollow;
+        if !follows_guide {
+        } else if let Some(k) =
+            self.withdrawal_point(&path, local.is_some().then_some((stall, r / 2.0)))
+        {
+            if let GuidePath::Path(p) =
+                guide.path_within(self.pending[k].position, goal, max_clearance)
+            {
                 self.withdraw_to(k);
                 path = p;
             }
