@@ -38,6 +38,38 @@ fn long_route_stages(c: &mut Criterion) {
     g.bench_function("metrics", |b| {
         b.iter(|| seafield::metrics::evaluate(&plan.points, &scenario.obstacles))
     });
+    // The rest of `seafield plan`: parsing the file, writing the report, and the bare
+    // file reads and writes as the floor they are compared with.
+    let text = seafield_io::scenario_to_toml(&scenario);
+    let metrics = seafield::metrics::evaluate(&plan.points, &scenario.obstacles);
+    let report = seafield_io::report_to_json(&seafield_io::Report::new(&scenario, &plan, &metrics));
+    let dir = std::env::temp_dir().join("seafield-bench");
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let (scenario_file, report_file) = (dir.join("long.toml"), dir.join("report.json"));
+    std::fs::write(&scenario_file, &text).expect("write scenario");
+    eprintln!(
+        "long route: scenario {} bytes, report {} bytes",
+        text.len(),
+        report.len()
+    );
+    g.bench_function("parse_toml", |b| {
+        b.iter(|| {
+            seafield_io::parse_scenario(black_box(&text), seafield_io::Format::Toml)
+                .expect("parses")
+        })
+    });
+    g.bench_function("report_json", |b| {
+        b.iter(|| {
+            seafield_io::report_to_json(&seafield_io::Report::new(&scenario, &plan, &metrics))
+        })
+    });
+    g.bench_function("file_read_and_write_only", |b| {
+        b.iter(|| {
+            let bytes = std::fs::read(&scenario_file).expect("read");
+            std::fs::write(&report_file, report.as_bytes()).expect("write");
+            bytes.len()
+        })
+    });
     g.finish();
 }
 

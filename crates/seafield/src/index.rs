@@ -238,6 +238,37 @@ impl<'a> ObstacleIndex<'a> {
         Some(best)
     }
 
+    /// As [`ObstacleIndex::segment_nearest`], but only an obstacle nearer than `bound_nm`
+    /// is looked for: a query as small as the bound, so scanning a long route for its
+    /// closest approach costs little once a close one is known.
+    pub fn segment_nearest_below(&self, a: Vec2, b: Vec2, bound_nm: f64) -> Option<ClearanceTo> {
+        if !bound_nm.is_finite() {
+            return self.segment_nearest(a, b);
+        }
+        if let Some(i) = self.containing(a).or_else(|| self.containing(b)) {
+            return Some(ClearanceTo {
+                clearance_nm: 0.0,
+                obstacle: i,
+            });
+        }
+        let r = bound_nm;
+        let env = AABB::from_corners(
+            [a.x.min(b.x) - r, a.y.min(b.y) - r],
+            [a.x.max(b.x) + r, a.y.max(b.y) + r],
+        );
+        let mut best: Option<ClearanceTo> = None;
+        for prim in self.primitives.locate_in_envelope_intersecting(&env) {
+            let c = prim.segment_clearance_nm(a, b);
+            if c < bound_nm && best.is_none_or(|x| c < x.clearance_nm) {
+                best = Some(ClearanceTo {
+                    clearance_nm: c,
+                    obstacle: prim.obstacle,
+                });
+            }
+        }
+        best
+    }
+
     /// Number of primitives (circles plus polygon edges).
     pub fn len(&self) -> usize {
         self.primitives.size()
@@ -318,6 +349,15 @@ mod tests {
                 (brute_seg - got_seg).abs() < 1e-12,
                 "segment {a:?}-{b:?}: {brute_seg} vs {got_seg}"
             );
+            // The bounded query finds it when the bound is above it, nothing when below.
+            let above = index
+                .segment_nearest_below(a, b, brute_seg + 0.5)
+                .unwrap()
+                .clearance_nm;
+            assert!((brute_seg - above).abs() < 1e-12);
+            if brute_seg > 0.01 {
+                assert_eq!(index.segment_nearest_below(a, b, brute_seg - 0.01), None);
+            }
             // primitives_near finds every obstacle within 1.5 Nm.
             let mut near = Vec::new();
             index.primitives_near(a, 1.5, &mut near);

@@ -43,22 +43,28 @@ pub fn evaluate(points: &[TrajectoryPoint], obstacles: &[Obstacle]) -> RouteMetr
     let index = ObstacleIndex::new(obstacles);
     let pos: Vec<Vec2> = points.iter().map(|p| p.position).collect();
     let mut min_clearance: Option<MinClearance> = None;
-    let mut consider = |c: Option<crate::index::ClearanceTo>, segment: usize| {
-        if let Some(c) = c {
-            if min_clearance.is_none_or(|m| c.clearance_nm < m.clearance_nm) {
-                min_clearance = Some(MinClearance {
-                    clearance_nm: c.clearance_nm,
-                    obstacle: c.obstacle,
-                    segment,
-                });
+    let consider =
+        |best: &mut Option<MinClearance>, c: Option<crate::index::ClearanceTo>, segment: usize| {
+            if let Some(c) = c {
+                if best.is_none_or(|m| c.clearance_nm < m.clearance_nm) {
+                    *best = Some(MinClearance {
+                        clearance_nm: c.clearance_nm,
+                        obstacle: c.obstacle,
+                        segment,
+                    });
+                }
             }
-        }
-    };
+        };
     if pos.len() == 1 {
-        consider(index.nearest(pos[0]), 0);
+        consider(&mut min_clearance, index.nearest(pos[0]), 0);
     }
     for (i, w) in pos.windows(2).enumerate() {
-        consider(index.segment_nearest(w[0], w[1]), i);
+        let bound = min_clearance.map_or(f64::INFINITY, |m| m.clearance_nm);
+        consider(
+            &mut min_clearance,
+            index.segment_nearest_below(w[0], w[1], bound),
+            i,
+        );
     }
     let max_course_change_deg = points
         .windows(2)
