@@ -119,6 +119,13 @@ pub struct BenchArgs {
     /// Number of threads [default: all cores]
     #[arg(long, value_name = "T", value_parser = clap::value_parser!(u16).range(1..))]
     pub threads: Option<u16>,
+    /// Plan every scenario with this escape strategy instead of its own
+    /// (guide, wall-follow, random, none): compares the paper's remedies
+    #[arg(long, value_name = "NAME")]
+    pub escape: Option<String>,
+    /// Plan every scenario following the global guide from the start
+    #[arg(long)]
+    pub follow_guide: bool,
 }
 
 /// Where a scenario came from.
@@ -281,11 +288,30 @@ pub fn bench_command(args: &BenchArgs) -> Result<u8> {
         .build()
         .context("cannot start the threads")?;
 
-    let cases = pool.install(|| match (&args.path, args.random) {
+    let escape = match &args.escape {
+        Some(name) => Some(seafield::EscapeStrategy::from_name(name).ok_or_else(|| {
+            let names: Vec<&str> = seafield::EscapeStrategy::ALL
+                .iter()
+                .map(|(_, n)| *n)
+                .collect();
+            anyhow::anyhow!(
+                "--escape {name:?}: unknown strategy (one of: {})",
+                names.join(", ")
+            )
+        })?),
+        None => None,
+    };
+    let mut cases = pool.install(|| match (&args.path, args.random) {
         (_, Some(n)) => Ok(random_cases(n, seed, random_category)),
         (Some(path), None) => file_cases(path, args.json.as_deref(), args.category.as_deref()),
         (None, None) => bail!("give a PATH of scenario files or --random N"),
     })?;
+    for c in &mut cases {
+        if let Some(e) = escape {
+            c.scenario.planner.escape = e;
+        }
+        c.scenario.planner.follow_guide |= args.follow_guide;
+    }
     if cases.is_empty() {
         bail!("no scenarios to plan");
     }

@@ -575,3 +575,49 @@ fn the_help_explains_categories_columns_and_exit_codes() {
     let r = run_in(dir.path(), &["--help"]);
     assert!(r.stdout.contains("generate") && r.stdout.contains("bench"));
 }
+
+#[test]
+fn escape_override_compares_strategies() {
+    let dir = tempfile::tempdir().unwrap();
+    let json = dir.path().join("none.json");
+    // Plain potential fields (no escape) get stuck in traps but never claim a wrong answer.
+    let r = run_in(
+        dir.path(),
+        &[
+            "bench",
+            "--random",
+            "10",
+            "--seed",
+            "1",
+            "--category",
+            "u-trap",
+            "--escape",
+            "none",
+            "--json",
+            json.to_str().unwrap(),
+        ],
+    );
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    assert!(assert_one_line(&r).contains("stuck"), "{}", r.stderr);
+    let v = read_json(&json);
+    assert!(v.to_string().contains("\"stuck\""));
+    // The default strategy reaches all of them.
+    let r = run_in(
+        dir.path(),
+        &[
+            "bench",
+            "--random",
+            "10",
+            "--seed",
+            "1",
+            "--category",
+            "u-trap",
+            "--escape",
+            "guide",
+        ],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let r = run_in(dir.path(), &["bench", "--random", "2", "--escape", "bogus"]);
+    assert_eq!(r.code, 2);
+    assert!(assert_one_line(&r).contains("bogus"));
+}
