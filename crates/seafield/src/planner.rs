@@ -52,11 +52,15 @@ const HISTORY_WINDOWS: usize = 8;
 /// Escapes that may use a local guide before the global one takes over.
 const LOCAL_ESCAPES: usize = 100;
 
+/// The wide guide's path is taken unless it is this many times longer than the exact one
+/// (plus 1 Nm).
+const WIDE_DETOUR: f64 = 1.25;
+
 /// Fraction of the safety distance the guide gives up (see [`Planner::guides`]).
 const GUIDE_SLACK: f64 = 2e-3;
 
 /// Length of the longest straight run to a safe orbit, Nm (see `Steps::state_safe`).
-const STRAIGHT_RUN_NM: f64 = 4.0;
+const STRAIGHT_RUN_NM: f64 = 8.0;
 
 /// Stall escapes allowed in one plan before it ends as stuck.
 const MAX_ESCAPES: usize = 200;
@@ -172,6 +176,7 @@ impl<'a> Planner<'a> {
         clearances.push(s);
         clearances.push((s * (1.0 - GUIDE_SLACK) - 1e-6).max(0.0));
         Guides {
+            safety_nm: s,
             obstacles: obstacles.to_vec(),
             levels: clearances
                 .into_iter()
@@ -191,11 +196,9 @@ impl<'a> Planner<'a> {
     /// on demand, reusing the guide's graph.
     pub fn shortest_safe_path(&self) -> GuidePath {
         let s = self.scenario;
-        self.guide().path_within(
-            s.ship.position,
-            s.goal.position,
-            s.planner.safety_distance_nm,
-        )
+        self.guide()
+            .path_within(s.ship.position, s.goal.position, Prefer::Narrow)
+            .0
     }
 
     /// Fills [`Plan::guide`] with the start-to-goal shortest safe path when the plan did
@@ -242,33 +245,77 @@ impl<'a> Planner<'a> {
     }
 }
 
+/// Which guide level a path should come from.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Prefer {
+    /// The wide level unless its path is a long way round ([`WIDE_DETOUR`]).
+    Auto,
+    /// The wide level whenever it has a path.
+    Wide,
+    /// Never the wide level.
+    Narrow,
+}
+
 /// The guides of a set of obstacles at decreasing clearances: see [`Planner::guides`].
 #[derive(Debug)]
 struct Guides {
+    safety_nm: f64,
     obstacles: Vec<crate::obstacle::Obstacle>,
     levels: Vec<(f64, std::sync::OnceLock<Guide>)>,
 }
 
 impl Guides {
-    /// The path of the widest guide that has one, else the narrowest guide's answer.
+    /// The path of the widest guide that has one (see [`Prefer::Auto`]), else the
+    /// narrowest guide's answer.
     fn path(&self, from: Vec2, to: Vec2) -> GuidePath {
-        self.path_within(from, to, f64::INFINITY)
+        self.path_within(from, to, Prefer::Auto).0
     }
 
-    /// As [`Guides::path`], starting from the widest level whose clearance is at most
-    /// `max_clearance_nm`.
-    fn path_within(&self, from: Vec2, to: Vec2, max_clearance_nm: f64) -> GuidePath {
+    /// The path from `from` to `to` as `prefer` says, and whether the wide level gave it.
+    fn path_within(&self, from: Vec2, to: Vec2, prefer: Prefer) -> (GuidePath, bool) {
+        let has_wide = self.levels.len() > 2;
+        let level = |k: usize| {
+            let (c, g) = &self.levels[k];
+            g.get_or_init(|| Guide::new(&self.obstacles, *c))
+                .path(from, to)
+        };
+        if has_wide && prefer != Prefer::Narrow {
+            let wide = level(0);
+            if wide.is_path() {
+                if prefer == Prefer::Wide {
+                    return (wide, true);
+                }
+                // The wide level only when it is no long way round: a passage too narrow
+                // for it may still be sailed straight through.
+                let narrow = level(1);
+                return match (wide.length_nm(), narrow.length_nm()) {
+                    (Some(w), Some(n)) if w > WIDE_DETOUR * n + 1.0 => (narrow, false),
+                    _ => (wide, true),
+                };
+            }
+        }
+        let first = usize::from(has_wide);
         let mut last = GuidePath::Unreachable {
             reason: "no guide".into(),
         };
-        for (c, guide) in self.levels.iter().filter(|(c, _)| *c <= max_clearance_nm) {
-            let g = guide.get_or_init(|| Guide::new(&self.obstacles, *c));
-            last = g.path(from, to);
+        for k in first..self.levels.len() {
+            last = level(k);
             if last.is_path() {
-                return last;
+                break;
             }
         }
-        last
+        // The proof is made a hair inside the safety distance; it is stated for the
+        // safety distance itself, which it covers.
+        if let GuidePath::Unreachable { reason } = &mut last {
+            let c = self.levels.last().map_or(self.safety_nm, |(c, _)| *c);
+            *reason = reason
+                .replace(
+                    &format!("{} Nm", 2.0 * c),
+                    &format!("{} Nm", 2.0 * self.safety_nm),
+                )
+                .replace(&format!("{} Nm", c), &format!("{} Nm", self.safety_nm));
+        }
+        (last, false)
     }
 }
 
@@ -342,6 +389,8 @@ pub struct Steps<'p, 'a> {
     path_hint: Option<f64>,
     /// Where the ship stalled while following the global guide.
     global_stalls: Vec<Vec2>,
+    /// Whether the last guide path came from the wide level.
+    last_wide: bool,
 }
 
 impl<'p, 'a> Steps<'p, 'a> {
@@ -367,6 +416,7 @@ impl<'p, 'a> Steps<'p, 'a> {
             close: Vec::new(),
             path_hint: None,
             global_stalls: Vec::new(),
+            last_wide: false,
         };
         steps.pending.push_back(steps.point());
         if s.planner.follow_guide && steps.reference() {
@@ -768,9 +818,10 @@ impl<'p, 'a> Steps<'p, 'a> {
             Mode::Guide { leave, .. } => Some(leave.is_some()),
             _ => None,
         };
-        // A stall on the global guide: plan it again from here, without the wide level the
-        // second time; a third stall near the same place ends the plan.
-        let mut max_clearance = f64::INFINITY;
+        // A stall on the global guide: plan it again from here, the second time from the
+        // other level (wide or not) than the path that stalled; a third stall near the same
+        // place ends the plan.
+        let mut prefer = Prefer::Auto;
         if following == Some(false) {
             let near = self
                 .global_stalls
@@ -791,7 +842,11 @@ impl<'p, 'a> Steps<'p, 'a> {
                 return false;
             }
             if near == 1 {
-                max_clearance = cfg.safety_distance_nm;
+                prefer = if self.last_wide {
+                    Prefer::Narrow
+                } else {
+                    Prefer::Wide
+                };
             }
             self.global_stalls.push(stall);
         }
@@ -799,7 +854,9 @@ impl<'p, 'a> Steps<'p, 'a> {
         let global = repeat || following.is_some() || self.escapes.len() >= LOCAL_ESCAPES;
         let local = (!global).then(|| pl.local_guide(stall));
         let guide = local.as_ref().unwrap_or_else(|| pl.guide());
-        let path = match guide.path_within(stall, goal, max_clearance) {
+        let (path, wide) = guide.path_within(stall, goal, prefer);
+        self.last_wide = wide;
+        let path = match path {
             GuidePath::Path(p) => p,
             GuidePath::Unreachable { reason } => {
                 self.outcome = Some(Outcome::Unreachable { reason });
@@ -826,8 +883,7 @@ impl<'p, 'a> Steps<'p, 'a> {
         } else if let Some(k) =
             self.withdrawal_point(&path, local.is_some().then_some((stall, r / 2.0)))
         {
-            if let GuidePath::Path(p) =
-                guide.path_within(self.pending[k].position, goal, max_clearance)
+            if let GuidePath::Path(p) = guide.path_within(self.pending[k].position, goal, prefer).0
             {
                 self.withdraw_to(k);
                 path = p;
