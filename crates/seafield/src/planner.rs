@@ -597,24 +597,21 @@ impl<'p, 'a> Steps<'p, 'a> {
         if let Some(to) = self.admissible(c) {
             return Some((c, to));
         }
-        // Outwards from the wanted course in coarse increments, then a bisection back
-        // towards it: the first admissible course found is refined to within a fraction of
-        // a degree of the boundary of the admissible set.
+        // Outwards from the wanted course on each side in coarse increments, then a
+        // bisection back towards it, to within a fraction of a degree of the boundary of
+        // the admissible set. Of the two sides, the one nearer the wanted course wins, with
+        // half the turn from the present course added: without that the ship may chatter
+        // along a wall, turning back and forth across the refused courses.
         let span = hi - lo;
         let inc = (span / 72.0).clamp(0.05, 5.0);
-        let mut k = 1;
-        loop {
-            let d = k as f64 * inc;
-            if d > span {
-                break;
-            }
-            let mut any = false;
-            for sign in [1.0, -1.0] {
+        let mut best: Option<(f64, f64, Vec2)> = None;
+        for sign in [1.0, -1.0] {
+            let mut d = inc;
+            while d <= span {
                 let off = want + sign * d;
                 if off < lo - 1e-9 || off > hi + 1e-9 {
-                    continue;
+                    break;
                 }
-                any = true;
                 let c = normalize_course_deg(self.course_deg + off);
                 if let Some(to) = self.admissible(c) {
                     let (mut bad, mut good) = (want + sign * (d - inc), (off, c, to));
@@ -626,13 +623,17 @@ impl<'p, 'a> Steps<'p, 'a> {
                             None => bad = mid,
                         }
                     }
-                    return Some((good.1, good.2));
+                    let cost = (good.0 - want).abs() + 0.5 * good.0.abs();
+                    if best.is_none_or(|b| cost < b.0) {
+                        best = Some((cost, good.1, good.2));
+                    }
+                    break;
                 }
+                d += inc;
             }
-            if !any {
-                break;
-            }
-            k += 1;
+        }
+        if let Some((_, c, to)) = best {
+            return Some((c, to));
         }
         // The exact limits (the orbit invariant's fallback) and, unlimited, the way back.
         for off in [lo, hi] {
