@@ -76,7 +76,8 @@ pub fn evaluate(points: &[TrajectoryPoint], obstacles: &[Obstacle]) -> RouteMetr
             (Some(a), Some(b)) => b.t_s - a.t_s,
             _ => 0.0,
         },
-        path_length_nm: pos.windows(2).map(|w| w[0].distance(w[1])).sum(),
+        // `+ 0.0`: an empty float sum is −0.0, which a report would print as "-0.0".
+        path_length_nm: pos.windows(2).map(|w| w[0].distance(w[1])).sum::<f64>() + 0.0,
         min_clearance,
         max_course_change_deg,
     }
