@@ -434,6 +434,11 @@ impl<'p, 'a> Steps<'p, 'a> {
         self.outcome.as_ref()
     }
 
+    /// The escapes from stalls so far.
+    pub fn escapes(&self) -> &[Escape] {
+        &self.escapes
+    }
+
     /// Ends the stream: the outcome, the escapes and the start-to-goal guide.
     fn finish(mut self) -> (Outcome, Vec<Escape>, Option<Vec<Vec2>>) {
         for _ in self.by_ref() {}
@@ -1230,6 +1235,23 @@ mod tests {
         assert!((p.points.last().unwrap().position.y - 142.0 / 12.0).abs() < 1e-9);
         assert!(p.points.iter().all(|q| q.position.x.abs() < 1e-9));
         assert!((p.points.last().unwrap().t_s - 142.0 * 30.0).abs() < 1e-6);
+    }
+
+    #[test]
+    fn the_stream_of_steps_is_the_plan_and_can_stop_early() {
+        let s = scenario(vec![Obstacle::Circle(Circle {
+            center: Vec2::new(0.1, 6.0),
+            radius_nm: 0.5,
+        })]);
+        let planner = Planner::new(&s).unwrap();
+        let plan = planner.plan();
+        let mut steps = planner.steps();
+        let streamed: Vec<TrajectoryPoint> = steps.by_ref().collect();
+        assert_eq!(streamed, plan.points);
+        assert_eq!(steps.outcome(), Some(&plan.outcome));
+        assert_eq!(steps.escapes(), plan.escapes.as_slice());
+        let first: Vec<_> = planner.steps().take(5).collect();
+        assert_eq!(first, plan.points[..5]);
     }
 
     #[test]
