@@ -886,9 +886,7 @@ impl<'p, 'a> Steps<'p, 'a> {
         let mut path = path;
         let follows_guide = cfg.escape != EscapeStrategy::WallFollow;
         if !follows_guide {
-        } else if let Some(k) =
-            self.withdrawal_point(&path, local.is_some().then_some((stall, r / 2.0)))
-        {
+        } else if let Some(k) = self.withdrawal_point(local.is_some().then_some((stall, r / 2.0))) {
             if let GuidePath::Path(p) = guide.path_within(self.pending[k].position, goal, prefer).0
             {
                 self.withdraw_to(k);
@@ -984,37 +982,19 @@ impl<'p, 'a> Steps<'p, 'a> {
     /// start of it: the paper's withdrawal "to a position that excludes the entry into the
     /// area of obstacles", so a stall leaves no dead end in the returned route.
     ///
-    /// This finds the point to go back to, [`Steps::withdraw_to`] goes there. It is the
-    /// pending one (within `within` of the stall point, when
-    /// given) from which the route looks shortest: the steps sailed to it plus the cheapest
-    /// join onto `guide`, the safe path from the stall point (a straight line to one of its
-    /// vertices, then along it).
-    fn withdrawal_point(&self, guide: &[Vec2], within: Option<(Vec2, f64)>) -> Option<usize> {
-        if guide.len() < 2 {
-            return None;
-        }
-        let front = self.step + 1 - self.pending.len();
-        let mut remaining = vec![0.0; guide.len()];
-        for j in (0..guide.len() - 1).rev() {
-            remaining[j] = remaining[j + 1] + guide[j].distance(guide[j + 1]);
-        }
-        let step_nm = self.planner.step_nm;
-        let mut keep = (self.pending.len() - 1, f64::INFINITY);
-        for (i, q) in self.pending.iter().enumerate() {
-            if within.is_some_and(|(c, r)| q.position.distance(c) > r) {
-                continue;
-            }
-            let join = guide
-                .iter()
-                .zip(&remaining)
-                .map(|(g, r)| q.position.distance(*g) + r)
-                .fold(f64::INFINITY, f64::min);
-            let cost = (front + i) as f64 * step_nm + join;
-            if cost < keep.1 - 1e-9 {
-                keep = (i, cost);
-            }
-        }
-        (keep.0 + 1 < self.pending.len()).then_some(keep.0)
+    /// This finds the point to go back to, [`Steps::withdraw_to`] goes there: the earliest
+    /// point still pending (at most [`HISTORY_WINDOWS`] stall windows back), within
+    /// `within` of the stall point when given. Going back as far as possible costs nothing:
+    /// the shortest safe path from an earlier point of the route is never longer than the
+    /// route from there to any later point plus the shortest path on from that point
+    /// (the triangle inequality), so the guide from the earliest point gives the shortest
+    /// route that the points already handed out allow.
+    fn withdrawal_point(&self, within: Option<(Vec2, f64)>) -> Option<usize> {
+        let k = self
+            .pending
+            .iter()
+            .position(|q| within.is_none_or(|(c, r)| q.position.distance(c) <= r))?;
+        (k + 1 < self.pending.len()).then_some(k)
     }
 
     /// Goes back to pending point `keep`, cutting the points after it.
