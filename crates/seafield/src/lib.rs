@@ -9,6 +9,19 @@
 //! This crate is the model, geometry, field, planner and metrics; it reads and writes no
 //! files (see `seafield-io`) and draws nothing (see `seafield-plot`).
 //!
+//! # Guarantees
+//! - No point or segment of a returned route comes closer than
+//!   [`PlannerConfig::safety_distance_nm`] to any obstacle: every step is checked first.
+//! - With a turn-rate limit, every state entered keeps room to turn (see [`planner`]).
+//! - [`Outcome::Unreachable`] is only returned with a proof that no safe route exists
+//!   ([`guide`]); when one exists, the default escape ([`EscapeStrategy::Guide`]) follows it.
+//!
+//! # Modules
+//! [`model`] (scenario, settings, validation), [`geometry`], [`obstacle`], [`index`]
+//! (R-tree), [`field`] (forces, potential), [`guide`] (shortest safe path), [`planner`]
+//! (the step loop), [`plan`] (results), [`metrics`], [`generate`] (seeded test scenarios
+//! with a proven ground truth), [`units`].
+//!
 //! # Units
 //! Nautical miles, knots, seconds, degrees. The local plane has x east and y north; courses
 //! are degrees true, clockwise from north ([`units`] holds the only conversion).
