@@ -19,7 +19,7 @@
 //! # Modules
 //! [`model`] (scenario, settings, validation), [`geometry`], [`obstacle`], [`index`]
 //! (R-tree), [`field`] (forces, potential), [`guide`] (shortest safe path), [`planner`]
-//! (the step loop), [`plan`] (results), [`metrics`], [`generate`] (seeded test scenarios
+//! (the step loop), [`mod@plan`] (results), [`metrics`], [`generate`] (seeded test scenarios
 //! with a proven ground truth), [`units`].
 //!
 //! # Units
