@@ -286,7 +286,12 @@ impl Guides {
                     return (wide, true);
                 }
                 // The wide level only when it is no long way round: a passage too narrow
-                // for it may still be sailed straight through.
+                // for it may still be sailed straight through. No narrower path is shorter
+                // than the straight line, so a wide path close to it needs no comparison.
+                let straight = from.distance(to);
+                if wide.length_nm().is_some_and(|w| w <= WIDE_DETOUR * straight + 1.0) {
+                    return (wide, true);
+                }
                 let narrow = level(1);
                 return match (wide.length_nm(), narrow.length_nm()) {
                     (Some(w), Some(n)) if w > WIDE_DETOUR * n + 1.0 => (narrow, false),
