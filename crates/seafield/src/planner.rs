@@ -289,7 +289,10 @@ impl Guides {
                 // for it may still be sailed straight through. No narrower path is shorter
                 // than the straight line, so a wide path close to it needs no comparison.
                 let straight = from.distance(to);
-                if wide.length_nm().is_some_and(|w| w <= WIDE_DETOUR * straight + 1.0) {
+                if wide
+                    .length_nm()
+                    .is_some_and(|w| w <= WIDE_DETOUR * straight + 1.0)
+                {
                     return (wide, true);
                 }
                 let narrow = level(1);
@@ -1041,6 +1044,18 @@ impl<'p, 'a> Steps<'p, 'a> {
                 self.t_s += s.planner.time_step_s * to_goal.norm() / pl.step_nm;
                 self.take(goal, c);
                 self.outcome = Some(Outcome::Reached);
+                return;
+            }
+        }
+        // Open water for a ship without a turn limit: nothing within a step of the safety
+        // distance, so the field's own direction is admissible and needs no search.
+        if self.close.is_empty() && pl.max_turn_deg.is_none() && matches!(self.mode, Mode::Field) {
+            if let Some(dir) = self.force(goal).normalized() {
+                self.t_s += s.planner.time_step_s;
+                self.take(self.position + dir * pl.step_nm, unit_to_course_deg(dir));
+                if self.stalled() {
+                    self.escape();
+                }
                 return;
             }
         }
