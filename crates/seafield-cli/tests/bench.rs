@@ -4,47 +4,13 @@ use std::collections::BTreeMap;
 use std::ffi::OsStr;
 use std::fs;
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use serde_json::Value;
 
-const BIN: &str = env!("CARGO_BIN_EXE_seafield");
+mod common;
+use common::{Run, assert_one_line, read_json, run_in};
 
 const CATEGORIES: [&str; 5] = ["circle-field", "u-trap", "v-trap", "channel", "enclosed"];
-
-struct Run {
-    code: i32,
-    stdout: String,
-    stderr: String,
-}
-
-fn run_in<S: AsRef<OsStr>>(dir: &Path, args: &[S]) -> Run {
-    let out = Command::new(BIN)
-        .args(args)
-        .current_dir(dir)
-        .env_remove("RUST_BACKTRACE")
-        .env_remove("RUST_LIB_BACKTRACE")
-        .output()
-        .expect("run seafield");
-    Run {
-        code: out.status.code().expect("exited by a signal"),
-        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
-        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
-    }
-}
-
-/// Asserts one line on stderr that starts with `seafield: `, and no panic.
-fn assert_one_line(r: &Run) -> &str {
-    assert!(!r.stderr.contains("panicked"), "panic: {}", r.stderr);
-    assert_eq!(
-        r.stderr.matches('\n').count(),
-        1,
-        "not one line on stderr: {:?}",
-        r.stderr
-    );
-    assert!(r.stderr.starts_with("seafield: "), "{:?}", r.stderr);
-    r.stderr.trim_end()
-}
 
 /// The files of `dir`, sorted by name.
 fn files(dir: &Path) -> Vec<PathBuf> {
@@ -61,10 +27,6 @@ fn names(paths: &[PathBuf]) -> Vec<String> {
         .iter()
         .map(|p| p.file_name().unwrap().to_string_lossy().into_owned())
         .collect()
-}
-
-fn read_json(p: &Path) -> Value {
-    serde_json::from_str(&fs::read_to_string(p).unwrap()).unwrap()
 }
 
 fn n(v: &Value) -> u64 {

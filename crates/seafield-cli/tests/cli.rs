@@ -7,7 +7,8 @@ use std::process::{Command, Stdio};
 
 use serde_json::Value;
 
-const BIN: &str = env!("CARGO_BIN_EXE_seafield");
+mod common;
+use common::{BIN, assert_one_line, read_json, run_in};
 
 /// Open water: a circle and a square well off the straight track from (0, 0) to (0, 12).
 const GOOD: &str = r#"
@@ -43,50 +44,10 @@ const GOOD_JSON: &str = r#"{
   ]
 }"#;
 
-struct Run {
-    code: i32,
-    stdout: String,
-    stderr: String,
-}
-
-fn run_in<S: AsRef<OsStr>>(dir: &Path, args: &[S]) -> Run {
-    let out = Command::new(BIN)
-        .args(args)
-        .current_dir(dir)
-        .env_remove("RUST_BACKTRACE")
-        .env_remove("RUST_LIB_BACKTRACE")
-        .output()
-        .expect("run seafield");
-    Run {
-        code: out.status.code().expect("exited by a signal"),
-        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
-        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
-    }
-}
-
 fn write(dir: &Path, name: &str, contents: impl AsRef<[u8]>) -> PathBuf {
     let p = dir.join(name);
     fs::write(&p, contents).unwrap();
     p
-}
-
-/// Asserts one line on stderr that starts with `seafield: `, and no panic.
-fn assert_one_line(r: &Run) -> &str {
-    assert!(!r.stderr.contains("panicked"), "panic: {}", r.stderr);
-    assert!(
-        !r.stderr.contains("RUST_BACKTRACE"),
-        "backtrace hint: {}",
-        r.stderr
-    );
-    assert_eq!(
-        r.stderr.matches('\n').count(),
-        1,
-        "not one line on stderr: {:?}",
-        r.stderr
-    );
-    assert!(r.stderr.ends_with('\n'), "{:?}", r.stderr);
-    assert!(r.stderr.starts_with("seafield: "), "{:?}", r.stderr);
-    r.stderr.trim_end()
 }
 
 /// Runs `seafield plan NAME --output report.json` on `contents` and checks exit 2, one
@@ -116,10 +77,6 @@ fn expect_invalid(name: &str, contents: &[u8], needles: &[&str]) -> String {
 fn good_with(from: &str, to: &str) -> String {
     assert!(GOOD.contains(from), "{from}");
     GOOD.replacen(from, to, 1)
-}
-
-fn read_json(p: &Path) -> Value {
-    serde_json::from_str(&fs::read_to_string(p).unwrap()).unwrap()
 }
 
 fn num(v: &Value) -> f64 {

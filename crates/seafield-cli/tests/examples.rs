@@ -2,11 +2,11 @@
 //! scenario files independently of the planner's own bookkeeping.
 
 use std::path::{Path, PathBuf};
-use std::process::Command;
 
 use serde_json::Value;
 
-const BIN: &str = env!("CARGO_BIN_EXE_seafield");
+mod common;
+use common::{read_json, run_in};
 
 fn example(rel: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR"))
@@ -17,20 +17,17 @@ fn example(rel: &str) -> PathBuf {
 /// Plans `rel`; returns the exit code, stderr and the report.
 fn plan(rel: &str) -> (i32, String, Value) {
     let dir = tempfile::tempdir().unwrap();
-    let report = dir.path().join("report.json");
-    let out = Command::new(BIN)
-        .arg("plan")
-        .arg(example(rel))
-        .arg("--output")
-        .arg(&report)
-        .output()
-        .unwrap();
-    let v = serde_json::from_str(&std::fs::read_to_string(&report).unwrap()).unwrap();
-    (
-        out.status.code().unwrap(),
-        String::from_utf8_lossy(&out.stderr).into_owned(),
-        v,
-    )
+    let file = example(rel);
+    let r = run_in(
+        dir.path(),
+        &[
+            Path::new("plan"),
+            &file,
+            Path::new("--output"),
+            Path::new("report.json"),
+        ],
+    );
+    (r.code, r.stderr, read_json(&dir.path().join("report.json")))
 }
 
 /// Smallest clearance of the report's route to the scenario's obstacles, brute force.
