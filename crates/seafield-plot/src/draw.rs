@@ -1095,15 +1095,7 @@ fn draw_ship(
         pt(-0.3 * size, 0.0),
         pt(-0.6 * size, -0.55 * size),
     ];
-    root.draw(&Polygon::new(shape.clone(), START.filled()))
-        .map_err(err)?;
-    let mut outline = shape;
-    outline.push(outline[0]);
-    root.draw(&PathElement::new(
-        outline,
-        RGBColor(0x1B, 0x4D, 0x1E).stroke_width(k.w(1.0)),
-    ))
-    .map_err(err)
+    draw_outlined(root, shape, START, RGBColor(0x1B, 0x4D, 0x1E), k)
 }
 
 fn draw_diamond(
@@ -1115,15 +1107,23 @@ fn draw_diamond(
 ) -> Result<(), PlotError> {
     let pt = |dx: f64, dy: f64| ((p.0 + dx).round() as i32, (p.1 + dy).round() as i32);
     let shape = vec![pt(0.0, -r), pt(r, 0.0), pt(0.0, r), pt(-r, 0.0)];
-    root.draw(&Polygon::new(shape.clone(), colour.filled()))
+    draw_outlined(root, shape, colour, RGBColor(0x5A, 0x2A, 0x00), k)
+}
+
+/// A filled marker polygon with a thin closed outline.
+fn draw_outlined(
+    root: &Area,
+    shape: Vec<(i32, i32)>,
+    fill: RGBColor,
+    line: RGBColor,
+    k: Scale,
+) -> Result<(), PlotError> {
+    root.draw(&Polygon::new(shape.clone(), fill.filled()))
         .map_err(err)?;
     let mut outline = shape;
     outline.push(outline[0]);
-    root.draw(&PathElement::new(
-        outline,
-        RGBColor(0x5A, 0x2A, 0x00).stroke_width(k.w(1.0)),
-    ))
-    .map_err(err)
+    root.draw(&PathElement::new(outline, line.stroke_width(k.w(1.0))))
+        .map_err(err)
 }
 
 fn draw_north_arrow(root: &Area, top: Px, k: Scale) -> Result<(), PlotError> {
