@@ -164,11 +164,6 @@ impl<'a> ObstacleIndex<'a> {
         }
     }
 
-    /// The obstacles indexed.
-    pub fn obstacles(&self) -> &'a [Obstacle] {
-        self.obstacles
-    }
-
     /// Appends to `out` every primitive whose bounding box comes within `range_nm` of `p`
     /// (a superset of those whose clearance is below `range_nm`).
     pub fn primitives_near(&self, p: Vec2, range_nm: f64, out: &mut Vec<Primitive>) {
@@ -277,18 +272,6 @@ impl<'a> ObstacleIndex<'a> {
     /// True when there are no obstacles.
     pub fn is_empty(&self) -> bool {
         self.primitives.size() == 0
-    }
-
-    /// Bounding box of all primitives, `None` when empty.
-    pub fn bounds(&self) -> Option<(Vec2, Vec2)> {
-        if self.is_empty() {
-            return None;
-        }
-        let e = self.primitives.root().envelope();
-        Some((
-            Vec2::new(e.lower()[0], e.lower()[1]),
-            Vec2::new(e.upper()[0], e.upper()[1]),
-        ))
     }
 }
 
