@@ -889,16 +889,18 @@ impl<'p, 'a> Steps<'p, 'a> {
             self.outcome = Some(Outcome::Stuck { reason });
             return false;
         }
-        // Withdraw only where the guide can take the ship on from. The other strategies
-        // start where the ship stalled: following the wall needs the wall at hand.
+        // Withdraw only where the guide can take the ship on from. Wall-following starts
+        // where the ship stalled: it needs the wall at hand.
         let mut path = path;
-        let follows_guide = cfg.escape != EscapeStrategy::WallFollow;
-        if !follows_guide {
-        } else if let Some(k) = self.withdrawal_point(local.is_some().then_some((stall, r / 2.0))) {
-            if let GuidePath::Path(p) = guide.path_within(self.pending[k].position, goal, prefer).0
-            {
-                self.withdraw_to(k);
-                path = p;
+        let within = local.is_some().then_some((stall, r / 2.0));
+        if cfg.escape != EscapeStrategy::WallFollow {
+            if let Some(k) = self.withdrawal_point(within) {
+                if let GuidePath::Path(p) =
+                    guide.path_within(self.pending[k].position, goal, prefer).0
+                {
+                    self.withdraw_to(k);
+                    path = p;
+                }
             }
         }
         self.since_progress = 0;
@@ -909,9 +911,7 @@ impl<'p, 'a> Steps<'p, 'a> {
             strategy: cfg.escape,
         });
         self.mode = match cfg.escape {
-            EscapeStrategy::Guide | EscapeStrategy::None => {
-                guide_mode(path, local.is_some().then_some((stall, r / 2.0)))
-            }
+            EscapeStrategy::Guide | EscapeStrategy::None => guide_mode(path, within),
             EscapeStrategy::WallFollow => {
                 self.near_obstacles();
                 let to_goal = goal - self.position;
