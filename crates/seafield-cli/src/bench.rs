@@ -905,14 +905,7 @@ fn failures(rows: &[Row]) -> String {
         }
         out += &format!("\n{title} ({}):\n", failing.len());
         for r in failing.iter().take(LISTED) {
-            let what = match (&r.file, r.index) {
-                (Some(f), _) => f.clone(),
-                (None, Some(index)) => {
-                    generated = true;
-                    format!("{} (index {index})", r.name.as_deref().unwrap_or("?"))
-                }
-                (None, None) => r.name.clone().unwrap_or_default(),
-            };
+            let what = row_label(r, &mut generated);
             let mut detail = format!(
                 "{} after {}, {}",
                 r.status,
@@ -950,14 +943,7 @@ fn failures(rows: &[Row]) -> String {
             odd.len()
         );
         for r in odd.iter().take(LISTED) {
-            let what = match (&r.file, r.index) {
-                (Some(f), _) => f.clone(),
-                (None, Some(index)) => {
-                    generated = true;
-                    format!("{} (index {index})", r.name.as_deref().unwrap_or("?"))
-                }
-                (None, None) => r.name.clone().unwrap_or_default(),
-            };
+            let what = row_label(r, &mut generated);
             out += &format!("  {what}\n");
         }
         if odd.len() > LISTED {
@@ -970,6 +956,19 @@ fn failures(rows: &[Row]) -> String {
                 (writes DIR/CATEGORY-0.toml, for 'seafield plan')\n";
     }
     out
+}
+
+/// How a failing row is named: its file, or its generated name and index (which sets
+/// `generated`, so the hint on regenerating it is printed).
+fn row_label(r: &Row, generated: &mut bool) -> String {
+    match (&r.file, r.index) {
+        (Some(f), _) => f.clone(),
+        (None, Some(index)) => {
+            *generated = true;
+            format!("{} (index {index})", r.name.as_deref().unwrap_or("?"))
+        }
+        (None, None) => r.name.clone().unwrap_or_default(),
+    }
 }
 
 #[cfg(test)]
