@@ -29,6 +29,8 @@
 //! # Units
 //! Nm, knots, s, degrees true.
 
+mod passage;
+
 use std::collections::VecDeque;
 
 use crate::field::FieldParams;
@@ -42,9 +44,11 @@ use crate::units::{
     course_to_unit, distance_nm, normalize_course_deg, turn_deg, unit_to_course_deg,
 };
 
-/// Slack (Nm) kept above the safety distance when a step is checked, so that an
-/// independent check of the route never sees a value a rounding error below it.
-const CLEARANCE_SLACK_NM: f64 = 1e-9;
+/// Slack kept above the safety distance when a step is checked, as a fraction of the
+/// scenario's own length scale (the larger of the safety distance and the step), so that an
+/// independent check of the route never sees a value a rounding error below it, at any
+/// scale: see [`Planner::slack_nm`].
+const CLEARANCE_SLACK: f64 = 1e-9;
 
 /// How many stall windows of points a withdrawal may cut.
 const HISTORY_WINDOWS: usize = 8;
@@ -87,6 +91,10 @@ pub struct Planner<'a> {
     guide: std::sync::OnceLock<Guides>,
     /// Radius of the local guide built at a stall, Nm.
     local_radius_nm: f64,
+    /// Clearance kept above the safety distance by every checked step, Nm: relative to the
+    /// scenario's scale ([`CLEARANCE_SLACK`] of the safety distance or the step, whichever
+    /// is larger) plus a few rounding units of its coordinates.
+    slack_nm: f64,
 }
 
 impl<'a> Planner<'a> {
@@ -128,6 +136,11 @@ impl<'a> Planner<'a> {
         ) + step_nm;
         let stall_window =
             ((3.0 * cfg.detection_range_nm / step_nm).ceil() as usize).clamp(20, 400);
+        let coordinates = [scenario.ship.position, scenario.goal.position]
+            .iter()
+            .fold(0.0_f64, |m, p| m.max(p.x.abs()).max(p.y.abs()));
+        let slack_nm = CLEARANCE_SLACK * cfg.safety_distance_nm.max(step_nm)
+            + 16.0 * f64::EPSILON * coordinates;
         Ok(Planner {
             scenario,
             index: ObstacleIndex::new(&scenario.obstacles),
@@ -140,6 +153,7 @@ impl<'a> Planner<'a> {
             straight_run,
             guide: std::sync::OnceLock::new(),
             local_radius_nm: (6.0 * cfg.detection_range_nm + 4.0 * orbit_radius_nm).max(12.0),
+            slack_nm,
         })
     }
 
@@ -391,8 +405,12 @@ pub struct Steps<'p, 'a> {
     rng: u64,
     /// Obstacle nearest the ship after the last step: (clearance, nearest point).
     scratch: Vec<Nearest>,
-    /// The nearby primitives a single step could come too close to.
+    /// The nearby primitives a single step could come too near.
     close: Vec<Primitive>,
+    /// The least clearance a step from the ship's position must keep, Nm: the safety
+    /// distance plus the slack, or less only where the ship already is (a start on the
+    /// safety boundary); see [`Steps::gather_close`].
+    step_min_nm: f64,
     /// While following a guide: the course along it for one step.
     path_hint: Option<f64>,
     /// Where the ship stalled while following the global guide.
@@ -422,6 +440,7 @@ impl<'p, 'a> Steps<'p, 'a> {
             rng: s.planner.seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1,
             scratch: Vec::new(),
             close: Vec::new(),
+            step_min_nm: planner.safety_nm() + planner.slack_nm,
             path_hint: None,
             global_stalls: Vec::new(),
             last_wide: false,
@@ -431,7 +450,7 @@ impl<'p, 'a> Steps<'p, 'a> {
             // Follow the widest guide the ship has room for (the reference keeps the
             // safety distance only).
             if let GuidePath::Path(path) = planner.guide().path(s.ship.position, s.goal.position) {
-                steps.mode = guide_mode(path, None);
+                steps.mode = planner.guide_mode(path, None);
             }
         }
         steps
@@ -510,29 +529,41 @@ impl<'p, 'a> Steps<'p, 'a> {
 
     /// True when a step from the ship's position to `b` keeps the safety distance: only the
     /// primitives within one step of the safety distance can break it.
+    ///
+    /// A ship that starts inside the slack band (on the safety boundary, as a user may
+    /// place it) may take a step that keeps its own clearance, if the step ends outside the
+    /// band: the route never comes below the start's clearance, and leaves the band at once.
     fn step_safe(&self, b: Vec2) -> bool {
-        let min = self.planner.safety_nm() + CLEARANCE_SLACK_NM;
-        self.close
-            .iter()
-            .all(|q| q.segment_clearance_nm(self.position, b) >= min)
+        let full = self.planner.safety_nm() + self.planner.slack_nm;
+        let min = self.step_min_nm;
+        self.close.iter().all(|q| {
+            q.segment_clearance_nm(self.position, b) >= min
+                && (min >= full || q.nearest(b).clearance_nm >= full)
+        })
     }
 
-    /// Gathers the primitives that a step from the ship's position could come too near.
+    /// Gathers the primitives that a step from the ship's position could come too near,
+    /// and the least clearance the step must keep.
     fn gather_close(&mut self) {
-        let reach = self.planner.safety_nm() + self.planner.step_nm + 1e-6;
+        let pl = self.planner;
+        let full = pl.safety_nm() + pl.slack_nm;
+        let reach = full + pl.step_nm * (1.0 + 1e-9) + pl.slack_nm;
         let p = self.position;
         self.close.clear();
-        self.close.extend(
-            self.nearby
-                .prims
-                .iter()
-                .filter(|q| q.nearest(p).clearance_nm < reach),
-        );
+        let mut here = f64::INFINITY;
+        for q in &self.nearby.prims {
+            let c = q.nearest(p).clearance_nm;
+            if c < reach {
+                here = here.min(c);
+                self.close.push(*q);
+            }
+        }
+        self.step_min_nm = full.min(here);
     }
 
     /// True when segment `a`–`b` keeps the safety distance from all nearby primitives.
     fn segment_safe(&self, a: Vec2, b: Vec2) -> bool {
-        let min = self.planner.safety_nm() + CLEARANCE_SLACK_NM;
+        let min = self.planner.safety_nm() + self.planner.slack_nm;
         self.nearby
             .prims
             .iter()
@@ -554,7 +585,7 @@ impl<'p, 'a> Steps<'p, 'a> {
         let center =
             p + chord * (pl.step_nm / 2.0) + normal * (r * (turn.to_radians() / 2.0).cos());
         let inner = r * (turn.to_radians() / 2.0).cos();
-        let min = pl.safety_nm() + CLEARANCE_SLACK_NM;
+        let min = pl.safety_nm() + pl.slack_nm;
         self.nearby
             .prims
             .iter()
@@ -566,7 +597,9 @@ impl<'p, 'a> Steps<'p, 'a> {
     /// Safe means: an orbit from here is clear, or the ship can hold its course for up to
     /// [`Planner::straight_run`] steps, each checked, to a point whose orbit is clear. The
     /// second lets a turn-limited ship pass a channel too narrow to turn in: a state with a
-    /// run of k steps leads, one step straight on, to a state with a run of k − 1.
+    /// run of k steps leads, one step straight on, to a state with a run of k − 1. A state
+    /// from which a straight run, checked, arrives at the goal is safe too: a ship that
+    /// has arrived need not turn, so it may sail into a bay too narrow to turn in.
     fn state_safe(&self, to: Vec2, course_deg: f64) -> bool {
         let Some(turn) = self.planner.max_turn_deg else {
             return true;
@@ -575,7 +608,7 @@ impl<'p, 'a> Steps<'p, 'a> {
             self.orbit_safe(p, course_deg + turn, 1.0)
                 || self.orbit_safe(p, course_deg - turn, -1.0)
         };
-        if orbit(to) {
+        if orbit(to) || self.arrives_straight(to, course_deg) {
             return true;
         }
         let step = course_to_unit(course_deg) * self.planner.step_nm;
@@ -591,6 +624,27 @@ impl<'p, 'a> Steps<'p, 'a> {
             p = q;
         }
         false
+    }
+
+    /// True when holding `course_deg` from `from` puts a step's point within the goal's
+    /// radius, and the run there keeps the safety distance from every obstacle (through
+    /// the index: the run may be longer than the nearby set reaches).
+    fn arrives_straight(&self, from: Vec2, course_deg: f64) -> bool {
+        let pl = self.planner;
+        let goal = &pl.scenario.goal;
+        let u = course_to_unit(course_deg);
+        let d = goal.position - from;
+        let along = d.dot(u);
+        let across_2 = (d.norm_2() - along * along).max(0.0);
+        // Points one step apart come within half a step (along) of the closest approach.
+        let half = pl.step_nm / 2.0;
+        if along < 0.0 || across_2 + half * half > goal.radius_nm * goal.radius_nm {
+            return false;
+        }
+        let end = from + u * (along + half);
+        pl.index
+            .segment_nearest_below(from, end, pl.safety_nm() + pl.slack_nm)
+            .is_none()
     }
 
     fn admissible(&self, course_deg: f64) -> Option<Vec2> {
@@ -690,13 +744,20 @@ impl<'p, 'a> Steps<'p, 'a> {
         {
             let window = self.planner.projection_window_nm();
             let (s, _) = project_on_path(path, cum, self.position, *progress_nm, window);
-            let look = (2.0 * self.planner.step_nm).max(self.planner.orbit_radius_nm);
-            let carrot = point_at(path, cum, s + look);
-            // In a passage barely wider than twice the safety distance the course to the
-            // carrot may be refused where the path itself is open: the course to the path
-            // one step ahead is the second choice.
-            let next = point_at(path, cum, s + self.planner.step_nm) - self.position;
+            // The step to the path's point one step away: a ship on the path stays on it.
+            let chord = passage::chord_point(path, cum, self.position, s, self.planner.step_nm);
+            let next = chord - self.position;
             self.path_hint = (next.norm() > 0.0).then(|| unit_to_course_deg(next));
+            // A ship that can turn at will takes the chord; a turn-limited one pursues a
+            // point a turning radius ahead, so that it starts its turns early, with the
+            // chord as its second choice.
+            let carrot = match self.planner.max_turn_deg {
+                None => chord,
+                Some(_) => {
+                    let look = (2.0 * self.planner.step_nm).max(self.planner.orbit_radius_nm);
+                    point_at(path, cum, s + look)
+                }
+            };
             if let Mode::Guide { progress_nm, .. } = &mut self.mode {
                 *progress_nm = s;
             }
@@ -911,7 +972,7 @@ impl<'p, 'a> Steps<'p, 'a> {
             strategy: cfg.escape,
         });
         self.mode = match cfg.escape {
-            EscapeStrategy::Guide | EscapeStrategy::None => guide_mode(path, within),
+            EscapeStrategy::Guide | EscapeStrategy::None => pl.guide_mode(path, within),
             EscapeStrategy::WallFollow => {
                 self.near_obstacles();
                 let to_goal = goal - self.position;
@@ -1040,7 +1101,7 @@ impl<'p, 'a> Steps<'p, 'a> {
             let turn_ok = pl
                 .max_turn_deg
                 .is_none_or(|t| turn_deg(self.course_deg, c).abs() <= t);
-            if turn_ok && self.segment_safe(self.position, goal) {
+            if turn_ok && self.step_safe(goal) {
                 self.t_s += s.planner.time_step_s * to_goal.norm() / pl.step_nm;
                 self.take(goal, c);
                 self.outcome = Some(Outcome::Reached);
@@ -1072,9 +1133,14 @@ impl<'p, 'a> Steps<'p, 'a> {
             _ => None,
         };
         let Some((course, to)) = hinted.or_else(|| self.nearest_admissible(desired)) else {
+            let within = if pl.max_turn_deg.is_some() {
+                " within the turn limit"
+            } else {
+                ""
+            };
             self.outcome = Some(Outcome::Stuck {
                 reason: format!(
-                    "no course within the turn limit keeps the safety distance at ({:.3}, {:.3}) Nm",
+                    "no course{within} keeps the safety distance at ({:.3}, {:.3}) Nm",
                     self.position.x, self.position.y
                 ),
             });
@@ -1108,6 +1174,19 @@ impl Iterator for Steps<'_, '_> {
             }
             self.advance();
         }
+    }
+}
+
+impl Planner<'_> {
+    /// The mode that follows `path`, its narrow passages replaced by their mid-lines
+    /// ([`passage::through_gaps`]).
+    fn guide_mode(&self, path: Vec<Vec2>, leave: Option<(Vec2, f64)>) -> Mode {
+        let params = passage::PassageParams {
+            clear_nm: self.safety_nm() + self.slack_nm,
+            band_nm: self.step_nm + self.orbit_radius_nm,
+            step_nm: self.step_nm,
+        };
+        guide_mode(passage::through_gaps(&path, &self.index, params), leave)
     }
 }
 

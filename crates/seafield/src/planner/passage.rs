@@ -1,0 +1,298 @@
+//! Narrow passages on a guide's path, and following a path step by step.
+//!
+//! The guide is a shortest path around obstacles inflated by circumscribed polygons, and
+//! where it finds a gap only at its proof level (a hair inside the safety distance) its
+//! path through the gap is not safe at the safety distance itself. Between two convex
+//! pieces `A` and `B` (a circle, a polygon edge) whose nearest points are `a` and `b`,
+//! the line through the midpoint of `a`–`b` and square to it keeps at least |ab|/2 from
+//! both: `A` lies behind the line through `a` square to `ab`, and `B` behind the one
+//! through `b`. So where the path squeezes between two obstacles, it is replaced by that
+//! mid-line, entered and left far enough from the neck for a step to turn onto it; any
+//! gap wider than twice the safety distance is then sailed through, however thin its
+//! margin, along a straight line that fixed-length steps follow exactly.
+//!
+//! # Units
+//! Nm.
+
+use crate::geometry::{Vec2, closest_on_segment, segments_intersect};
+use crate::index::{ObstacleIndex, Primitive, Shape};
+
+/// A primitive as a core (a point or a segment) and a radius around it.
+fn core(p: &Primitive) -> (Vec2, Vec2, f64) {
+    match p.shape {
+        Shape::Circle { center, radius_nm } => (center, center, radius_nm),
+        Shape::Edge { a, b } => (a, b, 0.0),
+    }
+}
+
+/// The closest points of segments `a`–`b` and `c`–`d` (either may be a point); `None`
+/// when they cross.
+fn closest_pair(a: Vec2, b: Vec2, c: Vec2, d: Vec2) -> Option<(Vec2, Vec2)> {
+    if a != b && c != d && segments_intersect(a, b, c, d) {
+        return None;
+    }
+    [
+        (a, closest_on_segment(a, c, d)),
+        (b, closest_on_segment(b, c, d)),
+        (closest_on_segment(c, a, b), c),
+        (closest_on_segment(d, a, b), d),
+    ]
+    .into_iter()
+    .min_by(|x, y| x.0.distance(x.1).total_cmp(&y.0.distance(y.1)))
+}
+
+/// A gap between two obstacles: its midpoint and the unit direction across it (square to
+/// the line between the obstacles' nearest points).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(super) struct Gap {
+    /// Midpoint of the nearest points, Nm.
+    pub mid: Vec2,
+    /// Unit vector along the mid-line, in the path's direction.
+    pub along: Vec2,
+    /// Free width between the two obstacles, Nm.
+    pub width_nm: f64,
+}
+
+/// The tightest gap the path segment `a`–`b` squeezes through: two primitives on opposite
+/// sides of it, each within `band_nm` of it, and the pinch between them no farther than
+/// `band_nm` from the segment.
+fn gap_on(a: Vec2, b: Vec2, prims: &[Primitive], band_nm: f64) -> Option<Gap> {
+    let dir = b - a;
+    let mut sides: [Vec<&Primitive>; 2] = [Vec::new(), Vec::new()];
+    for q in prims {
+        if q.segment_clearance_nm(a, b) >= band_nm {
+            continue;
+        }
+        let (c, d, _) = core(q);
+        let Some((on_core, on_path)) = closest_pair(c, d, a, b) else {
+            continue;
+        };
+        let side = dir.cross(on_core - on_path);
+        if side > 0.0 {
+            sides[0].push(q);
+        } else if side < 0.0 {
+            sides[1].push(q);
+        }
+    }
+    let mut best: Option<Gap> = None;
+    for p in &sides[0] {
+        for q in &sides[1] {
+            let (pa, pb, pr) = core(p);
+            let (qa, qb, qr) = core(q);
+            let Some((cp, cq)) = closest_pair(pa, pb, qa, qb) else {
+                continue;
+            };
+            let Some(n) = (cq - cp).normalized() else {
+                continue;
+            };
+            let (sp, sq) = (cp + n * pr, cq - n * qr);
+            let width = (cq - cp).norm() - pr - qr;
+            let mid = (sp + sq) * 0.5;
+            if mid.distance(closest_on_segment(mid, a, b)) > band_nm {
+                continue;
+            }
+            let mut along = n.perp();
+            if along.dot(dir) < 0.0 {
+                along = -along;
+            }
+            if best.is_none_or(|g| width < g.width_nm) {
+                best = Some(Gap {
+                    mid,
+                    along,
+                    width_nm: width,
+                });
+            }
+        }
+    }
+    best
+}
+
+/// Settings of [`through_gaps`].
+#[derive(Clone, Copy, Debug)]
+pub(super) struct PassageParams {
+    /// The clearance every new leg must keep: the safety distance plus the slack, Nm.
+    pub clear_nm: f64,
+    /// A path within this much more than `clear_nm` of obstacles on both sides is in a
+    /// narrow passage, Nm (a step, and a turning radius for a turn-limited ship).
+    pub band_nm: f64,
+    /// The ship's step, Nm: the shortest distance from the neck to enter the mid-line.
+    pub step_nm: f64,
+}
+
+/// `path` with each narrow passage it squeezes through replaced by the passage's
+/// mid-line, where the new legs keep the clearance; other parts are unchanged.
+pub(super) fn through_gaps(
+    path: &[Vec2],
+    index: &ObstacleIndex<'_>,
+    p: PassageParams,
+) -> Vec<Vec2> {
+    let Some(&first) = path.first() else {
+        return Vec::new();
+    };
+    let clear = |a: Vec2, b: Vec2| index.segment_nearest_below(a, b, p.clear_nm).is_none();
+    let roomy = |q: Vec2| {
+        index
+            .nearest(q)
+            .is_none_or(|c| c.clearance_nm >= p.clear_nm + p.band_nm)
+    };
+    let mut out = vec![first];
+    let mut prims = Vec::new();
+    let mut i = 0;
+    while i + 1 < path.len() {
+        let (a, b) = (*out.last().expect("never empty"), path[i + 1]);
+        let reach = 0.5 * a.distance(b) + p.clear_nm + p.band_nm;
+        prims.clear();
+        index.primitives_near((a + b) * 0.5, reach, &mut prims);
+        let gap =
+            gap_on(a, b, &prims, p.clear_nm + p.band_nm).filter(|g| g.width_nm >= 2.0 * p.clear_nm);
+        let mut next = i + 1;
+        if let Some(g) = gap {
+            'sizes: for k in [1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0] {
+                let half = k * p.step_nm.max(p.band_nm);
+                let (entry, exit) = (g.mid - g.along * half, g.mid + g.along * half);
+                if !(roomy(entry) && roomy(exit) && clear(entry, exit) && clear(a, entry)) {
+                    continue;
+                }
+                // Rejoin the path at the first vertex after the gap that the exit sees.
+                for j in i + 1..path.len().min(i + 4) {
+                    if clear(exit, path[j]) {
+                        out.extend([entry, exit]);
+                        next = j;
+                        if j > i + 1 || path[j] != exit {
+                            out.push(path[j]);
+                        }
+                        break 'sizes;
+                    }
+                }
+            }
+        }
+        if next == i + 1 && out.last() != Some(&path[i + 1]) {
+            out.push(path[i + 1]);
+        }
+        i = next;
+    }
+    out
+}
+
+/// The point of `path` ahead of arc length `from_nm` that is exactly `step_nm` from `p`
+/// (where the circle of that radius about `p` leaves the path), or the path's end when
+/// it is nearer. A ship on the path that steps to it stays on the path: fixed-length
+/// steps follow a straight leg exactly and cut each corner by one chord.
+pub(super) fn chord_point(path: &[Vec2], cum: &[f64], p: Vec2, from_nm: f64, step_nm: f64) -> Vec2 {
+    let end = *path.last().unwrap_or(&p);
+    if p.distance(end) <= step_nm {
+        return end;
+    }
+    let start = cum.partition_point(|&c| c <= from_nm).saturating_sub(1);
+    for i in start..path.len().saturating_sub(1) {
+        let (a, b) = (path[i], path[i + 1]);
+        let d = b - a;
+        let len2 = d.norm_2();
+        if len2 <= 0.0 {
+            continue;
+        }
+        // |a + t·d − p|² = step²: the larger root is where the circle is left.
+        let f = a - p;
+        let bq = f.dot(d);
+        let c = f.norm_2() - step_nm * step_nm;
+        let disc = bq * bq - len2 * c;
+        if disc < 0.0 {
+            continue;
+        }
+        let t = (-bq + disc.sqrt()) / len2;
+        let t_from = if i == start && len2 > 0.0 {
+            ((from_nm - cum[i]) / len2.sqrt()).clamp(0.0, 1.0)
+        } else {
+            0.0
+        };
+        if (t_from..=1.0).contains(&t) {
+            return a + d * t;
+        }
+    }
+    end
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::obstacle::{Circle, Obstacle};
+
+    fn cum(path: &[Vec2]) -> Vec<f64> {
+        let mut acc = 0.0;
+        let mut out = vec![0.0];
+        for w in path.windows(2) {
+            acc += w[0].distance(w[1]);
+            out.push(acc);
+        }
+        out
+    }
+
+    #[test]
+    fn chord_points_stay_on_the_path() {
+        let path = [Vec2::ZERO, Vec2::new(0.0, 1.0), Vec2::new(1.0, 1.0)];
+        let c = cum(&path);
+        let q = chord_point(&path, &c, Vec2::ZERO, 0.0, 0.5);
+        assert!((q - Vec2::new(0.0, 0.5)).norm() < 1e-12);
+        // Across the corner: on the second leg, at exactly 0.5 from the ship.
+        let p = Vec2::new(0.0, 0.8);
+        let q = chord_point(&path, &c, p, 0.8, 0.5);
+        assert!((q.y - 1.0).abs() < 1e-12 && (q.distance(p) - 0.5).abs() < 1e-12);
+        // Near the end: the end itself.
+        let q = chord_point(&path, &c, Vec2::new(0.9, 1.0), 1.9, 0.5);
+        assert_eq!(q, Vec2::new(1.0, 1.0));
+    }
+
+    #[test]
+    fn a_path_through_a_thin_gap_takes_its_mid_line() {
+        // Two circles 2.00002 Nm apart at the edges; the path crosses the gap at 45°.
+        let r = 0.5;
+        let half = 1.00001 + r;
+        let obstacles = vec![
+            Obstacle::Circle(Circle {
+                center: Vec2::new(-half, 0.0),
+                radius_nm: r,
+            }),
+            Obstacle::Circle(Circle {
+                center: Vec2::new(half, 0.0),
+                radius_nm: r,
+            }),
+        ];
+        let index = ObstacleIndex::new(&obstacles);
+        let path = [Vec2::new(5.0, -5.0), Vec2::new(-5.0, 5.0)];
+        let p = PassageParams {
+            clear_nm: 1.0 + 1e-9,
+            band_nm: 0.1,
+            step_nm: 1.0 / 12.0,
+        };
+        let out = through_gaps(&path, &index, p);
+        assert_eq!(out.len(), 4, "{out:?}");
+        assert_eq!(out[0], path[0]);
+        assert_eq!(out[3], path[1]);
+        // Entry and exit on the mid-line (x = 0), in the path's direction (north).
+        assert!(out[1].x.abs() < 1e-12 && out[2].x.abs() < 1e-12);
+        assert!(out[1].y < 0.0 && out[2].y > 0.0);
+        for w in out.windows(2) {
+            let c = obstacles
+                .iter()
+                .map(|o| o.segment_clearance_nm(w[0], w[1]))
+                .fold(f64::INFINITY, f64::min);
+            assert!(c >= 1.0, "{w:?}: {c}");
+        }
+    }
+
+    #[test]
+    fn a_wide_path_is_left_alone() {
+        let obstacles = vec![Obstacle::Circle(Circle {
+            center: Vec2::new(3.0, 0.0),
+            radius_nm: 0.5,
+        })];
+        let index = ObstacleIndex::new(&obstacles);
+        let path = [Vec2::new(0.0, -5.0), Vec2::new(0.0, 5.0)];
+        let p = PassageParams {
+            clear_nm: 1.0,
+            band_nm: 0.1,
+            step_nm: 0.1,
+        };
+        assert_eq!(through_gaps(&path, &index, p), path.to_vec());
+    }
+}
