@@ -30,13 +30,14 @@
 //! Nm, knots, s, degrees true.
 
 mod passage;
+mod safety;
 
 use std::collections::VecDeque;
 
 use crate::field::FieldParams;
 use crate::geometry::Vec2;
 use crate::guide::{Guide, GuidePath};
-use crate::index::{ObstacleIndex, Primitive, Shape};
+use crate::index::{ObstacleIndex, Primitive};
 use crate::model::{EscapeStrategy, Scenario, ValidationError};
 use crate::obstacle::Nearest;
 use crate::plan::{Escape, Outcome, Plan, TrajectoryPoint};
@@ -63,7 +64,7 @@ const WIDE_DETOUR: f64 = 1.25;
 /// Fraction of the safety distance the guide gives up (see [`Planner::guides`]).
 const GUIDE_SLACK: f64 = 2e-3;
 
-/// Length of the longest straight run to a safe orbit, Nm (see `Steps::state_safe`).
+/// Length of the longest straight run to a safe orbit, Nm (see `Planner::state_safe`).
 const STRAIGHT_RUN_NM: f64 = 8.0;
 
 /// Stall escapes allowed in one plan before it ends as stuck.
@@ -561,95 +562,10 @@ impl<'p, 'a> Steps<'p, 'a> {
         self.step_min_nm = full.min(here);
     }
 
-    /// True when segment `a`–`b` keeps the safety distance from all nearby primitives.
-    fn segment_safe(&self, a: Vec2, b: Vec2) -> bool {
-        let min = self.planner.safety_nm() + self.planner.slack_nm;
-        self.nearby
-            .prims
-            .iter()
-            .all(|q| q.segment_clearance_nm(a, b) >= min)
-    }
-
-    /// True when the hardest-turn orbit through `p`, whose next chord has course
-    /// `next_deg` and turns to `side` (+1 starboard, −1 port), keeps the safety distance.
-    fn orbit_safe(&self, p: Vec2, next_deg: f64, side: f64) -> bool {
-        let pl = self.planner;
-        let Some(turn) = pl.max_turn_deg else {
-            return true;
-        };
-        let r = pl.orbit_radius_nm;
-        let chord = course_to_unit(next_deg);
-        // Centre on the turning side of the chord's perpendicular bisector.
-        let left = chord.perp();
-        let normal = if side > 0.0 { -left } else { left };
-        let center =
-            p + chord * (pl.step_nm / 2.0) + normal * (r * (turn.to_radians() / 2.0).cos());
-        let inner = r * (turn.to_radians() / 2.0).cos();
-        let min = pl.safety_nm() + pl.slack_nm;
-        self.nearby
-            .prims
-            .iter()
-            .all(|q| annulus_distance(q, center, inner, r) >= min)
-    }
-
-    /// True when the state reached by a step on `course` keeps a safe orbit.
-    ///
-    /// Safe means: an orbit from here is clear, or the ship can hold its course for up to
-    /// [`Planner::straight_run`] steps, each checked, to a point whose orbit is clear. The
-    /// second lets a turn-limited ship pass a channel too narrow to turn in: a state with a
-    /// run of k steps leads, one step straight on, to a state with a run of k − 1. A state
-    /// from which a straight run, checked, arrives at the goal is safe too: a ship that
-    /// has arrived need not turn, so it may sail into a bay too narrow to turn in.
-    fn state_safe(&self, to: Vec2, course_deg: f64) -> bool {
-        let Some(turn) = self.planner.max_turn_deg else {
-            return true;
-        };
-        let orbit = |p: Vec2| {
-            self.orbit_safe(p, course_deg + turn, 1.0)
-                || self.orbit_safe(p, course_deg - turn, -1.0)
-        };
-        if orbit(to) || self.arrives_straight(to, course_deg) {
-            return true;
-        }
-        let step = course_to_unit(course_deg) * self.planner.step_nm;
-        let mut p = to;
-        for _ in 0..self.planner.straight_run {
-            let q = p + step;
-            if !self.segment_safe(p, q) {
-                return false;
-            }
-            if orbit(q) {
-                return true;
-            }
-            p = q;
-        }
-        false
-    }
-
-    /// True when holding `course_deg` from `from` puts a step's point within the goal's
-    /// radius, and the run there keeps the safety distance from every obstacle (through
-    /// the index: the run may be longer than the nearby set reaches).
-    fn arrives_straight(&self, from: Vec2, course_deg: f64) -> bool {
-        let pl = self.planner;
-        let goal = &pl.scenario.goal;
-        let u = course_to_unit(course_deg);
-        let d = goal.position - from;
-        let along = d.dot(u);
-        let across_2 = (d.norm_2() - along * along).max(0.0);
-        // Points one step apart come within half a step (along) of the closest approach.
-        let half = pl.step_nm / 2.0;
-        if along < 0.0 || across_2 + half * half > goal.radius_nm * goal.radius_nm {
-            return false;
-        }
-        let end = from + u * (along + half);
-        pl.index
-            .segment_nearest_below(from, end, pl.safety_nm() + pl.slack_nm)
-            .is_none()
-    }
-
     fn admissible(&self, course_deg: f64) -> Option<Vec2> {
         let to = self.position + course_to_unit(course_deg) * self.planner.step_nm;
-        (self.step_safe(to) && self.state_safe(to, course_deg)).then_some(to)
+        (self.step_safe(to) && self.planner.state_safe(&self.nearby.prims, to, course_deg))
+            .then_some(to)
     }
 
     /// The admissible course nearest to `desired_deg` within the turn limit, and where
@@ -1253,33 +1169,9 @@ fn point_at(path: &[Vec2], cum: &[f64], s_nm: f64) -> Vec2 {
     path[i] + (path[i + 1] - path[i]) * t
 }
 
-/// Distance from a primitive to the annulus `inner <= |x − center| <= outer`, Nm.
-fn annulus_distance(q: &Primitive, center: Vec2, inner: f64, outer: f64) -> f64 {
-    let (dmin, dmax, shrink) = match q.shape {
-        Shape::Circle {
-            center: c,
-            radius_nm,
-        } => {
-            let d = c.distance(center);
-            (d, d, radius_nm)
-        }
-        Shape::Edge { a, b } => {
-            let dmin = crate::geometry::point_segment_distance(center, a, b);
-            (dmin, a.distance(center).max(b.distance(center)), 0.0)
-        }
-    };
-    let gap = if dmax < inner {
-        inner - dmax
-    } else if dmin > outer {
-        dmin - outer
-    } else {
-        0.0
-    };
-    (gap - shrink).max(0.0)
-}
-
 #[cfg(test)]
 mod tests {
+    use super::safety::annulus_distance;
     use super::*;
     use crate::model::{Goal, PlannerConfig, Ship};
     use crate::obstacle::{Circle, Obstacle};
