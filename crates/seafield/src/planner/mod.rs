@@ -29,6 +29,7 @@
 //! # Units
 //! Nm, knots, s, degrees true.
 
+mod maneuver;
 mod passage;
 mod safety;
 
@@ -69,6 +70,9 @@ const STRAIGHT_RUN_NM: f64 = 8.0;
 
 /// Stall escapes allowed in one plan before it ends as stuck.
 const MAX_ESCAPES: usize = 200;
+
+/// Manoeuvre searches ([`maneuver`]) allowed in one plan.
+const MAX_MANEUVERS: usize = 50;
 
 /// A validated scenario, indexed and ready to plan.
 #[derive(Debug)]
@@ -371,6 +375,8 @@ enum Mode {
     },
     /// A burst of random movement.
     Random { course_deg: f64, steps_left: usize },
+    /// Steps found by a manoeuvre search ([`maneuver`]), each checked, taken as they are.
+    Script { steps: VecDeque<(f64, Vec2)> },
 }
 
 /// The obstacles near the ship, refreshed when it has moved far enough.
@@ -416,6 +422,8 @@ pub struct Steps<'p, 'a> {
     path_hint: Option<f64>,
     /// Where the ship stalled while following the global guide.
     global_stalls: Vec<Vec2>,
+    /// Manoeuvre searches made so far.
+    maneuvers: usize,
     /// Whether the last guide path came from the wide level.
     last_wide: bool,
 }
@@ -444,6 +452,7 @@ impl<'p, 'a> Steps<'p, 'a> {
             step_min_nm: planner.safety_nm() + planner.slack_nm,
             path_hint: None,
             global_stalls: Vec::new(),
+            maneuvers: 0,
             last_wide: false,
         };
         steps.pending.push_back(steps.point());
@@ -728,6 +737,7 @@ impl<'p, 'a> Steps<'p, 'a> {
                 }
             }
             Mode::Random { course_deg, .. } => course_deg,
+            Mode::Script { .. } => unreachable!("scripted steps are taken as they are"),
         }
     }
 
@@ -819,6 +829,9 @@ impl<'p, 'a> Steps<'p, 'a> {
                 .iter()
                 .filter(|p| p.distance(stall) < 2.0 * cfg.detection_range_nm)
                 .count();
+            if near >= 2 && self.maneuver() {
+                return true;
+            }
             if near >= 2 {
                 let why = match pl.max_turn_deg {
                     Some(_) => "the turn-rate limit may be too tight for the passage",
@@ -1010,6 +1023,29 @@ impl<'p, 'a> Steps<'p, 'a> {
         }
         self.refresh_nearby();
         self.gather_close();
+        if let Mode::Script { steps } = &mut self.mode {
+            match steps.pop_front() {
+                Some((course, to)) => {
+                    self.t_s += s.planner.time_step_s;
+                    self.take(to, course);
+                    return;
+                }
+                None => {
+                    self.mode = Mode::Field;
+                    self.since_progress = 0;
+                    self.best_goal_nm = self.position.distance(goal);
+                }
+            }
+        }
+        // A turn-limited ship that starts where it cannot keep a safe state finds its way
+        // out by a search first.
+        if self.step == 0
+            && pl.max_turn_deg.is_some()
+            && !pl.state_safe(&self.nearby.prims, self.position, self.course_deg)
+            && self.maneuver()
+        {
+            return;
+        }
         // The last step lands on the goal when it is within reach, turnable and safe.
         let to_goal = goal - self.position;
         if to_goal.norm() <= pl.step_nm {
@@ -1049,6 +1085,9 @@ impl<'p, 'a> Steps<'p, 'a> {
             _ => None,
         };
         let Some((course, to)) = hinted.or_else(|| self.nearest_admissible(desired)) else {
+            if self.maneuver() {
+                return;
+            }
             let within = if pl.max_turn_deg.is_some() {
                 " within the turn limit"
             } else {
@@ -1068,6 +1107,64 @@ impl<'p, 'a> Steps<'p, 'a> {
         if self.stalled() {
             // On failure the outcome is set and the stream ends.
             self.escape();
+        }
+    }
+
+    /// For a turn-limited ship: searches its manoeuvres ([`maneuver::search`]) from the
+    /// present state along the local guide, and follows what it finds. False when the ship
+    /// has no turn limit, the searches are used up, or none is found.
+    fn maneuver(&mut self) -> bool {
+        let pl = self.planner;
+        let Some(turn) = pl.max_turn_deg else {
+            return false;
+        };
+        if self.maneuvers >= MAX_MANEUVERS {
+            return false;
+        }
+        self.maneuvers += 1;
+        let goal = &pl.scenario.goal;
+        let path = match pl
+            .local_guide(self.position)
+            .path_within(self.position, goal.position, Prefer::Narrow)
+            .0
+        {
+            GuidePath::Path(p) => p,
+            GuidePath::Unreachable { .. } => vec![self.position, goal.position],
+        };
+        let target = maneuver::Target {
+            path: &path,
+            goal_radius_nm: goal.radius_nm,
+        };
+        let params = maneuver::SearchParams {
+            step_nm: pl.step_nm,
+            max_turn_deg: turn,
+            hold_steps: 3,
+            max_expansions: 50_000,
+            progress_nm: 6.0 + 4.0 * pl.orbit_radius_nm,
+        };
+        let clear = pl.safety_nm() + pl.slack_nm;
+        let step_ok = |a: Vec2, b: Vec2| pl.index.segment_nearest_below(a, b, clear).is_none();
+        let mut prims = Vec::new();
+        let accept = |p: Vec2, c: f64| {
+            prims.clear();
+            pl.index.primitives_near(p, pl.reach_nm, &mut prims);
+            pl.state_safe(&prims, p, c)
+        };
+        match maneuver::search(
+            self.position,
+            self.course_deg,
+            &target,
+            &params,
+            step_ok,
+            accept,
+        ) {
+            Some(steps) if !steps.is_empty() => {
+                self.mode = Mode::Script {
+                    steps: steps.into(),
+                };
+                true
+            }
+            _ => false,
         }
     }
 
@@ -1171,7 +1268,6 @@ fn point_at(path: &[Vec2], cum: &[f64], s_nm: f64) -> Vec2 {
 
 #[cfg(test)]
 mod tests {
-    use super::safety::annulus_distance;
     use super::*;
     use crate::model::{Goal, PlannerConfig, Ship};
     use crate::obstacle::{Circle, Obstacle};
@@ -1250,34 +1346,6 @@ mod tests {
         let m = crate::metrics::evaluate(&p.points, &s.obstacles);
         assert!(m.min_clearance.unwrap().clearance_nm >= 1.0, "{m:?}");
         assert!(m.path_length_nm < 12.0 * 1.15, "{m:?}");
-    }
-
-    #[test]
-    fn annulus_distance_of_circles_and_edges() {
-        let c = Primitive {
-            obstacle: 0,
-            shape: Shape::Circle {
-                center: Vec2::new(5.0, 0.0),
-                radius_nm: 0.5,
-            },
-        };
-        assert!((annulus_distance(&c, Vec2::ZERO, 1.0, 2.0) - 2.5).abs() < 1e-12);
-        let inside = Primitive {
-            obstacle: 0,
-            shape: Shape::Circle {
-                center: Vec2::ZERO,
-                radius_nm: 0.2,
-            },
-        };
-        assert!((annulus_distance(&inside, Vec2::ZERO, 1.0, 2.0) - 0.8).abs() < 1e-12);
-        let e = Primitive {
-            obstacle: 0,
-            shape: Shape::Edge {
-                a: Vec2::new(-3.0, 1.5),
-                b: Vec2::new(3.0, 1.5),
-            },
-        };
-        assert_eq!(annulus_distance(&e, Vec2::ZERO, 1.0, 2.0), 0.0);
     }
 
     #[test]

@@ -123,3 +123,36 @@ pub(super) fn annulus_distance(q: &Primitive, center: Vec2, inner: f64, outer: f
     };
     (gap - shrink).max(0.0)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn annulus_distance_of_circles_and_edges() {
+        let c = Primitive {
+            obstacle: 0,
+            shape: Shape::Circle {
+                center: Vec2::new(5.0, 0.0),
+                radius_nm: 0.5,
+            },
+        };
+        assert!((annulus_distance(&c, Vec2::ZERO, 1.0, 2.0) - 2.5).abs() < 1e-12);
+        let inside = Primitive {
+            obstacle: 0,
+            shape: Shape::Circle {
+                center: Vec2::ZERO,
+                radius_nm: 0.2,
+            },
+        };
+        assert!((annulus_distance(&inside, Vec2::ZERO, 1.0, 2.0) - 0.8).abs() < 1e-12);
+        let e = Primitive {
+            obstacle: 0,
+            shape: Shape::Edge {
+                a: Vec2::new(-3.0, 1.5),
+                b: Vec2::new(3.0, 1.5),
+            },
+        };
+        assert_eq!(annulus_distance(&e, Vec2::ZERO, 1.0, 2.0), 0.0);
+    }
+}

@@ -1,0 +1,286 @@
+//! A search over the ship's own manoeuvres, for a turn-limited ship that steering by the
+//! field or by a guide has brought where no step keeps a safe state (or that starts in
+//! such a place): a bend of a channel too narrow to turn round in, where the turn must
+//! start early and from the outer side.
+//!
+//! The search is A* over states (position, course): from each state the ship holds one
+//! of five turns (hard and half to either side, or straight) for a few steps, every step
+//! checked for clearance. States are merged by cell and course bin. It ends at a state
+//! that has made the wanted progress along a guide and is safe by the planner's own test
+//! (an orbit, a straight run to one, or to the goal), or at the goal. What it returns is
+//! a sequence of steps, each of exactly one step's length and within the turn limit.
+//!
+//! # Units
+//! Nm, degrees true.
+
+use std::cmp::Ordering;
+use std::collections::{BinaryHeap, HashSet};
+
+use crate::geometry::{Vec2, closest_on_segment};
+use crate::units::{course_to_unit, normalize_course_deg};
+
+/// Settings of [`search`]; see [`crate::model::PlannerConfig`] for where they come from.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct SearchParams {
+    /// V·dt, Nm.
+    pub step_nm: f64,
+    /// Largest course change in one step, degrees.
+    pub max_turn_deg: f64,
+    /// Steps each manoeuvre is held before the next is chosen.
+    pub hold_steps: usize,
+    /// States expanded before the search gives up.
+    pub max_expansions: usize,
+    /// Progress along the guide that ends the search, Nm.
+    pub progress_nm: f64,
+}
+
+/// Where the search is going: along `path` (a guide, from near the start to the goal)
+/// until `progress_nm` further than the start's projection, or into the goal's radius.
+#[derive(Clone, Debug)]
+pub(super) struct Target<'a> {
+    /// The guide's points, the last one the goal.
+    pub path: &'a [Vec2],
+    /// The goal's radius, Nm.
+    pub goal_radius_nm: f64,
+}
+
+/// Arc length of the point of `path` nearest to `p`, and the distance to it.
+fn project(path: &[Vec2], cum: &[f64], p: Vec2) -> (f64, f64) {
+    let mut best = (0.0, f64::INFINITY);
+    for (i, w) in path.windows(2).enumerate() {
+        let q = closest_on_segment(p, w[0], w[1]);
+        let d = p.distance(q);
+        if d < best.1 {
+            best = (cum[i] + w[0].distance(q), d);
+        }
+    }
+    best
+}
+
+#[derive(Clone, Copy, Debug)]
+struct Node {
+    position: Vec2,
+    course_deg: f64,
+    parent: usize,
+    /// The turn per step of the manoeuvre that led here, and how many steps it was held.
+    turn_deg: f64,
+    held: usize,
+    /// Steps from the start.
+    g: usize,
+}
+
+#[derive(Clone, Copy, Debug, PartialEq)]
+struct Open {
+    f: f64,
+    node: usize,
+}
+
+impl Eq for Open {}
+impl Ord for Open {
+    fn cmp(&self, o: &Self) -> Ordering {
+        o.f.total_cmp(&self.f).then(o.node.cmp(&self.node))
+    }
+}
+impl PartialOrd for Open {
+    fn partial_cmp(&self, o: &Self) -> Option<Ordering> {
+        Some(self.cmp(o))
+    }
+}
+
+/// The steps, as (course, end point), from `start` on `course_deg` to a state that has
+/// made `params.progress_nm` of progress along the target's guide and passes `accept`,
+/// or that is within the goal's radius; each step passes `step_ok`. `None` when the
+/// search finds none within its bound of expansions.
+pub(super) fn search(
+    start: Vec2,
+    course_deg: f64,
+    target: &Target<'_>,
+    params: &SearchParams,
+    mut step_ok: impl FnMut(Vec2, Vec2) -> bool,
+    mut accept: impl FnMut(Vec2, f64) -> bool,
+) -> Option<Vec<(f64, Vec2)>> {
+    let path = target.path;
+    let goal = *path.last()?;
+    let mut cum = vec![0.0];
+    for w in path.windows(2) {
+        cum.push(cum.last().copied().unwrap_or(0.0) + w[0].distance(w[1]));
+    }
+    let total = *cum.last().unwrap_or(&0.0);
+    let wanted = (project(path, &cum, start).0 + params.progress_nm).min(total);
+    let l = params.step_nm;
+    let t = params.max_turn_deg;
+    let hold = params.hold_steps.max(1);
+    let cell = 0.5 * l * hold as f64;
+    let bin = (0.5 * t * hold as f64).max(2.0);
+    let key = |p: Vec2, c: f64| {
+        (
+            (p.x / cell).floor() as i64,
+            (p.y / cell).floor() as i64,
+            (normalize_course_deg(c) / bin).floor() as i64,
+        )
+    };
+    // Remaining length along the guide: a close estimate of the steps still needed.
+    let h = |p: Vec2| {
+        let (s, d) = project(path, &cum, p);
+        ((total - s) + d) / l
+    };
+    let mut nodes = vec![Node {
+        position: start,
+        course_deg,
+        parent: usize::MAX,
+        turn_deg: 0.0,
+        held: 0,
+        g: 0,
+    }];
+    let mut seen = HashSet::new();
+    seen.insert(key(start, course_deg));
+    let mut open = BinaryHeap::new();
+    open.push(Open {
+        f: h(start),
+        node: 0,
+    });
+    let mut expansions = 0;
+    let done = |p: Vec2, c: f64, accept: &mut dyn FnMut(Vec2, f64) -> bool| {
+        p.distance(goal) <= target.goal_radius_nm
+            || (project(path, &cum, p).0 >= wanted && accept(p, c))
+    };
+    while let Some(Open { node, .. }) = open.pop() {
+        expansions += 1;
+        if expansions > params.max_expansions {
+            return None;
+        }
+        let from = nodes[node];
+        for turn in [0.0, -0.5 * t, 0.5 * t, -t, t] {
+            let (mut p, mut c) = (from.position, from.course_deg);
+            let mut ok = true;
+            let mut finished = None;
+            for k in 1..=hold {
+                c = normalize_course_deg(c + turn);
+                let q = p + course_to_unit(c) * l;
+                if !step_ok(p, q) {
+                    ok = false;
+                    break;
+                }
+                p = q;
+                if done(p, c, &mut accept) {
+                    finished = Some(k);
+                    break;
+                }
+            }
+            if !ok {
+                continue;
+            }
+            let held = finished.unwrap_or(hold);
+            let n = Node {
+                position: p,
+                course_deg: c,
+                parent: node,
+                turn_deg: turn,
+                held,
+                g: from.g + held,
+            };
+            if finished.is_some() {
+                nodes.push(n);
+                return Some(replay(&nodes, nodes.len() - 1, l));
+            }
+            if seen.insert(key(p, c)) {
+                nodes.push(n);
+                // Weighted towards the guide: the first route found is taken, not the best.
+                open.push(Open {
+                    f: n.g as f64 + 2.0 * h(p),
+                    node: nodes.len() - 1,
+                });
+            }
+        }
+    }
+    None
+}
+
+/// The steps from the start to node `last`, replayed with the same arithmetic as the
+/// search so that every point is the one that was checked.
+fn replay(nodes: &[Node], last: usize, step_nm: f64) -> Vec<(f64, Vec2)> {
+    let mut chain = Vec::new();
+    let mut i = last;
+    while nodes[i].parent != usize::MAX {
+        chain.push(i);
+        i = nodes[i].parent;
+    }
+    chain.reverse();
+    let mut out = Vec::new();
+    let (mut p, mut c) = (nodes[0].position, nodes[0].course_deg);
+    for i in chain {
+        let n = nodes[i];
+        for _ in 0..n.held {
+            c = normalize_course_deg(c + n.turn_deg);
+            p = p + course_to_unit(c) * step_nm;
+            out.push((c, p));
+        }
+    }
+    out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::units::turn_deg;
+
+    #[test]
+    fn finds_a_turn_out_of_a_dead_end_and_keeps_the_limits() {
+        // Heading north towards a wall at y = 3 (everything north of it is blocked);
+        // the goal is back south-east. The ship must turn round within the turn limit.
+        let path = [Vec2::ZERO, Vec2::new(4.0, -4.0)];
+        let target = Target {
+            path: &path,
+            goal_radius_nm: 0.2,
+        };
+        let params = SearchParams {
+            step_nm: 0.1,
+            max_turn_deg: 10.0,
+            hold_steps: 3,
+            max_expansions: 20_000,
+            progress_nm: 100.0,
+        };
+        let steps = search(
+            Vec2::ZERO,
+            0.0,
+            &target,
+            &params,
+            |_, b| b.y < 3.0,
+            |_, _| false,
+        )
+        .expect("a way round");
+        let mut prev = (0.0, Vec2::ZERO);
+        for &(c, p) in &steps {
+            assert!(turn_deg(prev.0, c).abs() <= 10.0 + 1e-9);
+            assert!((p.distance(prev.1) - 0.1).abs() < 1e-9);
+            assert!(p.y < 3.0);
+            prev = (c, p);
+        }
+        assert!(prev.1.distance(Vec2::new(4.0, -4.0)) <= 0.2);
+    }
+
+    #[test]
+    fn gives_up_when_boxed_in() {
+        let path = [Vec2::ZERO, Vec2::new(0.0, 10.0)];
+        let target = Target {
+            path: &path,
+            goal_radius_nm: 0.2,
+        };
+        let params = SearchParams {
+            step_nm: 0.1,
+            max_turn_deg: 10.0,
+            hold_steps: 3,
+            max_expansions: 100_000,
+            progress_nm: 100.0,
+        };
+        let r = search(
+            Vec2::ZERO,
+            0.0,
+            &target,
+            &params,
+            |_, b| b.norm() < 1.0,
+            |_, _| false,
+        );
+        assert!(r.is_none());
+    }
+}
