@@ -1,8 +1,21 @@
 //! Safe file output: check early that a path can be written, and replace a file only once
 //! its new content is complete.
+//!
+//! What a path names decides how it is written:
+//! - a regular file (or a new one) is replaced by a rename of a complete temporary file,
+//!   keeping the old file's permissions (and, where allowed, its owner);
+//! - a regular file with several hard links is rewritten in place, so that every name sees
+//!   the new content (a rename would give only this name a new file); the old content is
+//!   copied aside first and put back if the rewrite fails;
+//! - a symbolic link is followed: its target is written as above and the link kept; a
+//!   dangling link creates the file it points to (a relative link is resolved from the
+//!   link's directory); a loop of links is an error;
+//! - a character device (such as `/dev/null`) or a FIFO is opened and written directly, with
+//!   no temporary file; opening a FIFO waits for a reader;
+//! - a directory, a block device or a socket is refused.
 
-use std::fs::{self, File, OpenOptions};
-use std::io::{self, BufWriter, Write};
+use std::fs::{self, File, Metadata, OpenOptions};
+use std::io::{self, BufWriter, Seek, SeekFrom, Write};
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicUsize, Ordering};
 
@@ -42,35 +55,147 @@ fn directory_of(path: &Path) -> &Path {
     }
 }
 
-/// Follows a symbolic link to an existing file, so the file itself is replaced and the
-/// link kept.
-fn resolve(path: &Path) -> PathBuf {
-    match fs::symlink_metadata(path) {
-        Ok(m) if m.file_type().is_symlink() => {
-            fs::canonicalize(path).unwrap_or_else(|_| path.to_owned())
-        }
-        _ => path.to_owned(),
+/// How many hard links the file has (1 where that is not known).
+#[cfg(unix)]
+fn links(m: &Metadata) -> u64 {
+    std::os::unix::fs::MetadataExt::nlink(m)
+}
+
+#[cfg(not(unix))]
+fn links(_: &Metadata) -> u64 {
+    1
+}
+
+/// For what is neither a regular file nor a directory: `Ok` for a character device or a
+/// FIFO, which are written directly, else why it is refused.
+#[cfg(unix)]
+fn special(ft: fs::FileType) -> Result<(), &'static str> {
+    use std::os::unix::fs::FileTypeExt;
+    if ft.is_char_device() || ft.is_fifo() {
+        Ok(())
+    } else if ft.is_block_device() {
+        Err("is a block device")
+    } else if ft.is_socket() {
+        Err("is a socket")
+    } else {
+        Err("is not a regular file")
     }
 }
 
-/// Checks that `path` can be written by [`write_atomic`], without creating or changing it:
-/// the directory exists and accepts new files (a probe file is created and removed there),
-/// and `path` is not a directory or a read-only file.
-///
-/// # Errors
-/// The first of those that fails.
-pub fn check_writable(path: &Path) -> Result<(), OutputError> {
+#[cfg(not(unix))]
+fn special(_: fs::FileType) -> Result<(), &'static str> {
+    Err("is not a regular file")
+}
+
+/// Gives `new` the owner and group of `old` where allowed (as root, or a group of the
+/// user's own); nothing is lost when it is not.
+#[cfg(unix)]
+fn keep_owner(new: &File, old: &Metadata) {
+    use std::os::unix::fs::MetadataExt;
+    let _ = std::os::unix::fs::fchown(new, Some(old.uid()), Some(old.gid()));
+}
+
+#[cfg(not(unix))]
+fn keep_owner(_: &File, _: &Metadata) {}
+
+/// How many symbolic links are followed before giving up (Linux's own limit).
+const MAX_LINKS: usize = 40;
+
+/// How an output path is written.
+#[derive(Debug, PartialEq, Eq)]
+enum Target {
+    /// A regular file, or none yet: a temporary file is renamed to this path.
+    Replace(PathBuf),
+    /// A regular file with other hard links: this path is rewritten in place.
+    InPlace(PathBuf),
+    /// A character device or a FIFO: this path is opened and written directly.
+    Through(PathBuf),
+}
+
+/// Follows a symbolic link that leads to nothing (the `stat` of `path` failed) to the path
+/// it finally names, each relative link resolved from its own directory.
+fn follow_dangling(path: &Path) -> Result<PathBuf, OutputError> {
+    let mut p = path.to_owned();
+    for _ in 0..MAX_LINKS {
+        match fs::symlink_metadata(&p) {
+            Ok(m) if m.file_type().is_symlink() => {
+                let to = fs::read_link(&p).map_err(|e| fail(path, io_text(&e)))?;
+                p = if to.is_absolute() {
+                    to
+                } else {
+                    directory_of(&p).join(to)
+                };
+            }
+            _ => return Ok(p),
+        }
+    }
+    Err(fail(
+        path,
+        "a loop of symbolic links (or more than 40 in a row)",
+    ))
+}
+
+/// What `path` names, following symbolic links; refuses what cannot be written.
+fn classify(path: &Path) -> Result<Target, OutputError> {
     if path.as_os_str().is_empty() {
         return Err(fail(path, "empty file name"));
     }
-    let target = resolve(path);
-    if target.is_dir() {
+    let is_link = fs::symlink_metadata(path).is_ok_and(|m| m.file_type().is_symlink());
+    match fs::metadata(path) {
+        Ok(m) => existing(path, is_link, &m),
+        // A dangling link (or a loop): the file it leads to is created.
+        Err(_) if is_link => Ok(Target::Replace(follow_dangling(path)?)),
+        // Missing, or an error that `check` reports after looking at the directory.
+        Err(_) => Ok(Target::Replace(path.to_owned())),
+    }
+}
+
+/// How an existing `path` (`m`: its metadata, links followed) is written.
+fn existing(path: &Path, is_link: bool, m: &Metadata) -> Result<Target, OutputError> {
+    let ft = m.file_type();
+    if ft.is_dir() {
         return Err(fail(path, "is a directory"));
     }
-    if target.file_name().is_none() {
+    if ft.is_file() {
+        // Rename over the file itself, so that the link stays a link.
+        let file = if is_link {
+            fs::canonicalize(path).map_err(|e| fail(path, io_text(&e)))?
+        } else {
+            path.to_owned()
+        };
+        return Ok(if links(m) > 1 {
+            Target::InPlace(file)
+        } else {
+            Target::Replace(file)
+        });
+    }
+    match special(ft) {
+        Ok(()) => Ok(Target::Through(path.to_owned())),
+        Err(what) => Err(fail(
+            path,
+            format!("{what} (only regular files, character devices and FIFOs are written)"),
+        )),
+    }
+}
+
+/// [`check_writable`], saying how the path is then written.
+fn check(path: &Path) -> Result<Target, OutputError> {
+    let target = classify(path)?;
+    let file = match &target {
+        Target::Through(p) => {
+            // Not opened here: opening a FIFO waits for a reader, and opening some devices
+            // (tapes, watchdogs) does something by itself.
+            if fs::metadata(p).is_ok_and(|m| m.permissions().readonly()) {
+                return Err(fail(path, "the file is read-only"));
+            }
+            return Ok(target);
+        }
+        Target::Replace(p) | Target::InPlace(p) => p,
+    };
+    if file.file_name().is_none() {
         return Err(fail(path, "not a file name"));
     }
-    let dir = directory_of(&target);
+    let dir = directory_of(file);
     match fs::metadata(dir) {
         Ok(m) if m.is_dir() => {}
         Ok(_) => return Err(fail(path, format!("{} is not a directory", dir.display()))),
@@ -82,25 +207,40 @@ pub fn check_writable(path: &Path) -> Result<(), OutputError> {
         }
         Err(e) => return Err(fail(path, format!("{}: {}", dir.display(), io_text(&e)))),
     }
-    match fs::metadata(&target) {
+    match fs::metadata(file) {
         Ok(m) if m.is_dir() => return Err(fail(path, "is a directory")),
         Ok(m) if m.permissions().readonly() => return Err(fail(path, "the file is read-only")),
         Ok(_) => {}
         Err(e) if e.kind() == io::ErrorKind::NotFound => {}
         Err(e) => return Err(fail(path, io_text(&e))),
     }
-    let (probe, file) = create_temp(&target, "probe").map_err(|e| {
+    let (probe, probe_file) = create_temp(file, "probe").map_err(|e| {
         fail(
             path,
             format!("cannot create files in {}: {}", dir.display(), io_text(&e)),
         )
     })?;
-    drop(file);
+    drop(probe_file);
     let _ = fs::remove_file(&probe);
-    Ok(())
+    Ok(target)
 }
 
-/// Creates a new, empty temporary file beside `target`.
+/// Checks that `path` can be written by [`write_atomic`], without creating or changing it.
+///
+/// For a regular file, a new one, or a dangling symbolic link: the directory exists and
+/// accepts new files (a probe file is created and removed there), and the file is not
+/// read-only. For a character device or a FIFO: only that it is not read-only; it is not
+/// opened (that would wait for a FIFO's reader), so a device that refuses writing is only
+/// found out by [`write_atomic`]. A directory, a block device, a socket and a loop of
+/// symbolic links are refused.
+///
+/// # Errors
+/// The first of those that fails.
+pub fn check_writable(path: &Path) -> Result<(), OutputError> {
+    check(path).map(drop)
+}
+
+/// Creates a new, empty temporary file beside `target`, open for reading and writing.
 fn create_temp(target: &Path, what: &str) -> io::Result<(PathBuf, File)> {
     static COUNTER: AtomicUsize = AtomicUsize::new(0);
     let dir = directory_of(target);
@@ -114,7 +254,12 @@ fn create_temp(target: &Path, what: &str) -> io::Result<(PathBuf, File)> {
     for _ in 0..100 {
         let n = COUNTER.fetch_add(1, Ordering::Relaxed);
         let tmp = dir.join(format!(".{name}.{what}-{}-{n}.tmp", std::process::id()));
-        match OpenOptions::new().write(true).create_new(true).open(&tmp) {
+        match OpenOptions::new()
+            .read(true)
+            .write(true)
+            .create_new(true)
+            .open(&tmp)
+        {
             Ok(f) => return Ok((tmp, f)),
             Err(e) if e.kind() == io::ErrorKind::AlreadyExists => last = Some(e),
             Err(e) => return Err(e),
@@ -123,7 +268,7 @@ fn create_temp(target: &Path, what: &str) -> io::Result<(PathBuf, File)> {
     Err(last.unwrap_or_else(|| io::Error::other("no free temporary name")))
 }
 
-/// Removes the temporary file unless it was renamed into place.
+/// Removes the temporary file unless it was renamed into place (or must be kept).
 struct TempGuard(Option<PathBuf>);
 
 impl Drop for TempGuard {
@@ -134,32 +279,151 @@ impl Drop for TempGuard {
     }
 }
 
-/// Writes a file safely: `write` fills a temporary file in the same directory, which then
-/// replaces `path` by a rename. An existing file is only replaced once the new content is
-/// complete and synced, and keeps its permissions; on any error it is left as it was and the
-/// temporary file is removed. A symbolic link to a file is followed.
+/// Writes a file safely, without ever leaving it half-written.
+///
+/// A regular file (or a new one) is replaced by a rename: `write` fills a temporary file in
+/// the same directory, which replaces `path` only once the new content is complete and
+/// synced; it keeps the old file's permissions, and its owner and group where allowed. A
+/// regular file with several hard links is rewritten in place instead, so that all its
+/// names see the new content: the content is made in memory, the old one copied to a
+/// temporary file beside it, and put back if the rewrite fails. A symbolic link is
+/// followed and kept: its target is replaced, or created for a dangling link. A character
+/// device or a FIFO is opened and written directly once `write` has made the whole content
+/// in memory; opening a FIFO waits until a reader opens it. On any error an existing
+/// regular file is left as it was and the temporary files are removed.
 ///
 /// # Errors
-/// The directory or file cannot be written (see [`check_writable`]), or `write` fails.
+/// The path cannot be written (see [`check_writable`]), `write` fails, or writing fails
+/// (for example `/dev/full`: no space left on device).
 pub fn write_atomic<F>(path: &Path, write: F) -> Result<(), OutputError>
 where
     F: FnOnce(&mut dyn Write) -> io::Result<()>,
 {
-    check_writable(path)?;
-    let target = resolve(path);
-    let (tmp, file) = create_temp(&target, "new").map_err(|e| fail(path, io_text(&e)))?;
-    let mut guard = TempGuard(Some(tmp.clone()));
-    let mut w = BufWriter::new(file);
-    write(&mut w).map_err(|e| fail(path, io_text(&e)))?;
-    let file = w.into_inner().map_err(|e| fail(path, io_text(e.error())))?;
-    file.sync_all().map_err(|e| fail(path, io_text(&e)))?;
-    drop(file);
-    if let Ok(m) = fs::metadata(&target) {
-        fs::set_permissions(&tmp, m.permissions()).map_err(|e| fail(path, io_text(&e)))?;
+    match check(path)? {
+        Target::Replace(file) => replace(path, &file, write),
+        Target::InPlace(file) => rewrite_in_place(path, &file, &in_memory(path, write)?),
+        Target::Through(file) => write_through(path, &file, &in_memory(path, write)?),
     }
-    fs::rename(&tmp, &target).map_err(|e| fail(path, io_text(&e)))?;
+}
+
+/// The content `write` makes.
+fn in_memory<F>(path: &Path, write: F) -> Result<Vec<u8>, OutputError>
+where
+    F: FnOnce(&mut dyn Write) -> io::Result<()>,
+{
+    let mut buf = Vec::new();
+    write(&mut buf).map_err(|e| fail(path, io_text(&e)))?;
+    Ok(buf)
+}
+
+/// Fills a temporary file beside `file` and renames it to `file`.
+fn replace<F>(path: &Path, file: &Path, write: F) -> Result<(), OutputError>
+where
+    F: FnOnce(&mut dyn Write) -> io::Result<()>,
+{
+    let err = |e: &io::Error| fail(path, io_text(e));
+    let (tmp, tmp_file) = create_temp(file, "new").map_err(|e| err(&e))?;
+    let mut guard = TempGuard(Some(tmp.clone()));
+    // The old file's owner and permissions before any content, so that the content of a
+    // private file is never readable by others.
+    if let Ok(m) = fs::symlink_metadata(file) {
+        if m.is_file() {
+            // The owner first: changing it may clear the set-user-ID bits.
+            keep_owner(&tmp_file, &m);
+            tmp_file
+                .set_permissions(m.permissions())
+                .map_err(|e| err(&e))?;
+        }
+    }
+    let mut w = BufWriter::new(tmp_file);
+    write(&mut w).map_err(|e| err(&e))?;
+    let tmp_file = w.into_inner().map_err(|e| err(e.error()))?;
+    tmp_file.sync_all().map_err(|e| err(&e))?;
+    drop(tmp_file);
+    // Only a regular file with no other link, or nothing, may be renamed over: checked
+    // again in case the path was changed while the content was made.
+    match fs::symlink_metadata(file) {
+        Ok(m) if m.is_file() && links(&m) == 1 => {}
+        Err(e) if e.kind() == io::ErrorKind::NotFound => {}
+        Ok(_) => return Err(fail(path, "changed while the new content was made")),
+        Err(e) => return Err(err(&e)),
+    }
+    fs::rename(&tmp, file).map_err(|e| err(&e))?;
     guard.0 = None;
     Ok(())
+}
+
+/// Rewrites the regular file `file` in place with `content`, putting the old content back
+/// if that fails.
+fn rewrite_in_place(path: &Path, file: &Path, content: &[u8]) -> Result<(), OutputError> {
+    rewrite_in_place_with(path, file, |f| {
+        f.set_len(0)?;
+        f.write_all(content)?;
+        f.sync_all()
+    })
+}
+
+/// [`rewrite_in_place`], with `rewrite` writing the new content to the open file.
+fn rewrite_in_place_with(
+    path: &Path,
+    file: &Path,
+    rewrite: impl FnOnce(&mut File) -> io::Result<()>,
+) -> Result<(), OutputError> {
+    let err = |e: &io::Error| fail(path, io_text(e));
+    let (backup, mut backup_file) = create_temp(file, "old").map_err(|e| err(&e))?;
+    let mut guard = TempGuard(Some(backup.clone()));
+    let mut old = File::open(file).map_err(|e| err(&e))?;
+    // Only those who may read the file may read its copy.
+    if let Ok(m) = old.metadata() {
+        backup_file
+            .set_permissions(m.permissions())
+            .map_err(|e| err(&e))?;
+    }
+    io::copy(&mut old, &mut backup_file).map_err(|e| err(&e))?;
+    backup_file.sync_all().map_err(|e| err(&e))?;
+    drop(old);
+    let mut f = OpenOptions::new()
+        .write(true)
+        .open(file)
+        .map_err(|e| err(&e))?;
+    let Err(e) = rewrite(&mut f) else {
+        return Ok(());
+    };
+    let restored = f
+        .set_len(0)
+        .and_then(|()| f.seek(SeekFrom::Start(0)))
+        .and_then(|_| backup_file.seek(SeekFrom::Start(0)))
+        .and_then(|_| io::copy(&mut backup_file, &mut f))
+        .and_then(|_| f.sync_all());
+    match restored {
+        Ok(()) => Err(fail(
+            path,
+            format!("{} (the old content was put back)", io_text(&e)),
+        )),
+        Err(_) => {
+            guard.0 = None;
+            Err(fail(
+                path,
+                format!(
+                    "{}; the old content is kept in {}",
+                    io_text(&e),
+                    backup.display()
+                ),
+            ))
+        }
+    }
+}
+
+/// Opens the character device or FIFO `file` and writes `content` to it.
+fn write_through(path: &Path, file: &Path, content: &[u8]) -> Result<(), OutputError> {
+    let err = |e: &io::Error| fail(path, io_text(e));
+    // Blocks until a FIFO has a reader, as a shell's `>` does.
+    let mut f = OpenOptions::new()
+        .write(true)
+        .open(file)
+        .map_err(|e| err(&e))?;
+    f.write_all(content).map_err(|e| err(&e))?;
+    f.flush().map_err(|e| err(&e))
 }
 
 /// [`write_atomic`] with the whole content at hand.
@@ -270,5 +534,384 @@ mod tests {
                 .is_symlink()
         );
         assert_eq!(fs::read(&real).unwrap(), b"new");
+        assert!(fs::symlink_metadata(&real).unwrap().is_file());
+        assert_eq!(entries(dir.path()), ["link.json", "real.json"]);
+    }
+}
+
+/// Links, hard links, devices, FIFOs and sockets.
+#[cfg(all(test, unix))]
+mod unix_tests {
+    use std::os::unix::fs::{FileTypeExt, MetadataExt, PermissionsExt, symlink};
+    use std::process::Command;
+    use std::sync::mpsc;
+    use std::time::Duration;
+
+    use super::*;
+
+    fn entries(dir: &Path) -> Vec<String> {
+        let mut v: Vec<String> = fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
+        v.sort();
+        v
+    }
+
+    fn is_link(p: &Path) -> bool {
+        fs::symlink_metadata(p).unwrap().file_type().is_symlink()
+    }
+
+    fn mkfifo(p: &Path) {
+        let ok = Command::new("mkfifo").arg(p).status().unwrap().success();
+        assert!(ok, "mkfifo {}", p.display());
+        assert!(fs::symlink_metadata(p).unwrap().file_type().is_fifo());
+    }
+
+    /// A device node made in a test's own directory (needs root), so that a mistake can
+    /// never replace the machine's own `/dev` entries.
+    fn mknod(p: &Path, kind: &str, major: u32, minor: u32) -> Option<PathBuf> {
+        let ok = Command::new("mknod")
+            .arg(p)
+            .arg(kind)
+            .arg(major.to_string())
+            .arg(minor.to_string())
+            .stderr(std::process::Stdio::null())
+            .status()
+            .is_ok_and(|s| s.success());
+        ok.then(|| p.to_owned())
+    }
+
+    /// A character device like `/dev/null` (minor 3) or `/dev/full` (minor 7): a node in
+    /// `dir` where one can be made, else the machine's own (which only root could replace,
+    /// and root can make the node).
+    fn char_device(dir: &Path, name: &str, minor: u32) -> PathBuf {
+        let p = mknod(&dir.join(name), "c", 1, minor)
+            .unwrap_or_else(|| PathBuf::from(format!("/dev/{name}")));
+        assert!(
+            fs::symlink_metadata(&p)
+                .unwrap()
+                .file_type()
+                .is_char_device()
+        );
+        p
+    }
+
+    /// Runs `f` in a thread and fails if it takes more than 10 s (it would block).
+    fn within_10_s<T: Send + 'static>(f: impl FnOnce() -> T + Send + 'static) -> T {
+        let (tx, rx) = mpsc::channel();
+        std::thread::spawn(move || {
+            let _ = tx.send(f());
+        });
+        rx.recv_timeout(Duration::from_secs(10))
+            .expect("blocked for 10 s")
+    }
+
+    #[test]
+    fn a_dangling_relative_link_creates_its_target_beside_the_link() {
+        let dir = tempfile::tempdir().unwrap();
+        fs::create_dir(dir.path().join("links")).unwrap();
+        fs::create_dir(dir.path().join("out")).unwrap();
+        let link = dir.path().join("links").join("r.json");
+        // Relative to the link's directory, not to the current one.
+        symlink("../out/real.json", &link).unwrap();
+        check_writable(&link).unwrap();
+        assert_eq!(entries(&dir.path().join("out")), Vec::<String>::new());
+        write_file_atomic(&link, b"new").unwrap();
+        assert!(is_link(&link));
+        assert_eq!(fs::read_link(&link).unwrap(), Path::new("../out/real.json"));
+        let real = dir.path().join("out").join("real.json");
+        assert!(fs::symlink_metadata(&real).unwrap().is_file());
+        assert_eq!(fs::read(&real).unwrap(), b"new");
+        assert_eq!(entries(&dir.path().join("out")), ["real.json"]);
+        assert_eq!(entries(&dir.path().join("links")), ["r.json"]);
+    }
+
+    #[test]
+    fn a_chain_of_links_ending_nowhere_creates_the_last_target() {
+        let dir = tempfile::tempdir().unwrap();
+        let a = dir.path().join("a");
+        symlink("b", &a).unwrap();
+        symlink(dir.path().join("c"), dir.path().join("b")).unwrap();
+        write_file_atomic(&a, b"x").unwrap();
+        assert!(is_link(&a) && is_link(&dir.path().join("b")));
+        assert_eq!(fs::read(dir.path().join("c")).unwrap(), b"x");
+        assert_eq!(entries(dir.path()), ["a", "b", "c"]);
+    }
+
+    #[test]
+    fn a_dangling_link_into_a_missing_directory_is_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let link = dir.path().join("r.json");
+        symlink("nope/real.json", &link).unwrap();
+        let e = check_writable(&link).unwrap_err().to_string();
+        assert!(e.contains("does not exist"), "{e}");
+        assert!(write_file_atomic(&link, b"x").is_err());
+        assert_eq!(entries(dir.path()), ["r.json"]);
+    }
+
+    #[test]
+    fn a_loop_of_links_is_refused_and_left_alone() {
+        let dir = tempfile::tempdir().unwrap();
+        let a = dir.path().join("a.json");
+        let b = dir.path().join("b.json");
+        symlink("b.json", &a).unwrap();
+        symlink("a.json", &b).unwrap();
+        let me = dir.path().join("me.json");
+        symlink("me.json", &me).unwrap();
+        for p in [&a, &me] {
+            let e = check_writable(p).unwrap_err().to_string();
+            assert_eq!(
+                e,
+                format!(
+                    "{}: cannot write: a loop of symbolic links (or more than 40 in a row)",
+                    p.display()
+                )
+            );
+            assert!(write_file_atomic(p, b"x").is_err());
+        }
+        assert!(is_link(&a) && is_link(&b) && is_link(&me));
+        assert_eq!(entries(dir.path()), ["a.json", "b.json", "me.json"]);
+    }
+
+    #[test]
+    fn a_link_to_a_directory_is_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let link = dir.path().join("d");
+        symlink(".", &link).unwrap();
+        let e = check_writable(&link).unwrap_err().to_string();
+        assert!(e.ends_with("cannot write: is a directory"), "{e}");
+    }
+
+    #[test]
+    fn a_link_into_another_directory_replaces_the_file_there() {
+        let dir = tempfile::tempdir().unwrap();
+        fs::create_dir(dir.path().join("out")).unwrap();
+        let real = dir.path().join("out").join("real.json");
+        fs::write(&real, "old").unwrap();
+        fs::set_permissions(&real, fs::Permissions::from_mode(0o640)).unwrap();
+        let link = dir.path().join("r.json");
+        symlink("out/real.json", &link).unwrap();
+        write_file_atomic(&link, b"new").unwrap();
+        assert!(is_link(&link));
+        assert_eq!(fs::read(&real).unwrap(), b"new");
+        let m = fs::symlink_metadata(&real).unwrap();
+        assert!(m.is_file());
+        assert_eq!(m.mode() & 0o7777, 0o640);
+        assert_eq!(entries(&dir.path().join("out")), ["real.json"]);
+        assert_eq!(entries(dir.path()), ["out", "r.json"]);
+    }
+
+    #[test]
+    fn a_replaced_file_keeps_its_permissions_and_owner() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("r.json");
+        fs::write(&p, "old").unwrap();
+        fs::set_permissions(&p, fs::Permissions::from_mode(0o600)).unwrap();
+        let root = fs::metadata(&p).unwrap().uid() == 0;
+        if root {
+            std::os::unix::fs::chown(&p, Some(4321), Some(4321)).unwrap();
+        }
+        let ino = fs::metadata(&p).unwrap().ino();
+        write_file_atomic(&p, b"new").unwrap();
+        let m = fs::metadata(&p).unwrap();
+        assert_ne!(m.ino(), ino, "not replaced by a rename");
+        assert_eq!(m.mode() & 0o7777, 0o600);
+        if root {
+            assert_eq!((m.uid(), m.gid()), (4321, 4321));
+        }
+        assert_eq!(fs::read(&p).unwrap(), b"new");
+    }
+
+    #[test]
+    fn a_hard_linked_file_is_rewritten_in_place_for_both_names() {
+        let dir = tempfile::tempdir().unwrap();
+        let a = dir.path().join("a.json");
+        let b = dir.path().join("b.json");
+        fs::write(&a, "old content, longer than the new").unwrap();
+        fs::set_permissions(&a, fs::Permissions::from_mode(0o604)).unwrap();
+        fs::hard_link(&a, &b).unwrap();
+        let ino = fs::metadata(&a).unwrap().ino();
+        write_file_atomic(&a, b"new").unwrap();
+        for p in [&a, &b] {
+            let m = fs::symlink_metadata(p).unwrap();
+            assert!(m.is_file());
+            assert_eq!((m.ino(), m.nlink()), (ino, 2), "{}", p.display());
+            assert_eq!(m.mode() & 0o7777, 0o604);
+            assert_eq!(fs::read(p).unwrap(), b"new");
+        }
+        assert_eq!(entries(dir.path()), ["a.json", "b.json"]);
+    }
+
+    #[test]
+    fn a_failed_write_leaves_a_hard_linked_file_intact() {
+        let dir = tempfile::tempdir().unwrap();
+        let a = dir.path().join("a.json");
+        let b = dir.path().join("b.json");
+        fs::write(&a, "old").unwrap();
+        fs::hard_link(&a, &b).unwrap();
+        let e = write_atomic(&b, |w| {
+            w.write_all(b"half")?;
+            Err(io::Error::other("disk on fire"))
+        })
+        .unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            format!("{}: cannot write: disk on fire", b.display())
+        );
+        for p in [&a, &b] {
+            assert_eq!(fs::read(p).unwrap(), b"old");
+            assert_eq!(fs::metadata(p).unwrap().nlink(), 2);
+        }
+        assert_eq!(entries(dir.path()), ["a.json", "b.json"]);
+    }
+
+    #[test]
+    fn rewriting_in_place_puts_the_old_content_back_when_it_fails() {
+        let dir = tempfile::tempdir().unwrap();
+        let a = dir.path().join("a.json");
+        fs::write(&a, "old").unwrap();
+        fs::hard_link(&a, dir.path().join("b.json")).unwrap();
+        // A rewrite that fails half-way, after truncating the file.
+        let e = rewrite_in_place_with(&a, &a, |f| {
+            f.set_len(0)?;
+            f.write_all(b"ha")?;
+            Err(io::Error::other("write failed"))
+        })
+        .unwrap_err()
+        .to_string();
+        assert!(
+            e.ends_with("write failed (the old content was put back)"),
+            "{e}"
+        );
+        assert_eq!(fs::read(&a).unwrap(), b"old");
+        assert_eq!(entries(dir.path()), ["a.json", "b.json"]);
+    }
+
+    #[test]
+    fn a_fifo_is_written_through_and_not_opened_by_the_check() {
+        let dir = tempfile::tempdir().unwrap();
+        let fifo = dir.path().join("r.fifo");
+        mkfifo(&fifo);
+        // No reader: the check must neither block nor leave anything behind.
+        let f = fifo.clone();
+        within_10_s(move || check_writable(&f)).unwrap();
+        assert_eq!(entries(dir.path()), ["r.fifo"]);
+        let f = fifo.clone();
+        let reader = std::thread::spawn(move || fs::read(f).unwrap());
+        let f = fifo.clone();
+        within_10_s(move || write_file_atomic(&f, b"through the pipe")).unwrap();
+        // Bounded: were the FIFO replaced by a file, the reader would wait for ever.
+        assert_eq!(
+            within_10_s(move || reader.join().unwrap()),
+            b"through the pipe"
+        );
+        assert!(fs::symlink_metadata(&fifo).unwrap().file_type().is_fifo());
+        assert_eq!(entries(dir.path()), ["r.fifo"]);
+    }
+
+    #[test]
+    fn a_link_to_a_fifo_is_written_through() {
+        let dir = tempfile::tempdir().unwrap();
+        let fifo = dir.path().join("r.fifo");
+        mkfifo(&fifo);
+        let link = dir.path().join("r.json");
+        symlink("r.fifo", &link).unwrap();
+        let f = fifo.clone();
+        let reader = std::thread::spawn(move || fs::read(f).unwrap());
+        within_10_s(move || write_file_atomic(&link, b"x")).unwrap();
+        assert_eq!(within_10_s(move || reader.join().unwrap()), b"x");
+        assert!(is_link(&dir.path().join("r.json")));
+        assert_eq!(entries(dir.path()), ["r.fifo", "r.json"]);
+    }
+
+    #[test]
+    fn a_failed_content_is_not_sent_to_a_fifo() {
+        let dir = tempfile::tempdir().unwrap();
+        let fifo = dir.path().join("r.fifo");
+        mkfifo(&fifo);
+        // Nothing reads: were the FIFO opened, this would block.
+        let f = fifo.clone();
+        let e = within_10_s(move || {
+            write_atomic(&f, |w| {
+                w.write_all(b"half")?;
+                Err(io::Error::other("disk on fire"))
+            })
+        })
+        .unwrap_err();
+        assert!(e.to_string().ends_with("cannot write: disk on fire"), "{e}");
+        assert_eq!(entries(dir.path()), ["r.fifo"]);
+    }
+
+    #[test]
+    fn a_null_device_is_written_through_and_kept() {
+        let dir = tempfile::tempdir().unwrap();
+        let null = char_device(dir.path(), "null", 3);
+        let rdev = fs::symlink_metadata(&null).unwrap().rdev();
+        check_writable(&null).unwrap();
+        write_file_atomic(&null, b"gone").unwrap();
+        let m = fs::symlink_metadata(&null).unwrap();
+        assert!(m.file_type().is_char_device());
+        assert_eq!(m.rdev(), rdev);
+        let left = entries(dir.path());
+        assert!(left.is_empty() || left == ["null"], "{left:?}");
+    }
+
+    #[test]
+    fn a_full_device_gives_a_clean_error_and_is_kept() {
+        let dir = tempfile::tempdir().unwrap();
+        let full = char_device(dir.path(), "full", 7);
+        check_writable(&full).unwrap();
+        let e = write_file_atomic(&full, b"no room").unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            format!("{}: cannot write: No space left on device", full.display())
+        );
+        assert!(
+            fs::symlink_metadata(&full)
+                .unwrap()
+                .file_type()
+                .is_char_device()
+        );
+        let left = entries(dir.path());
+        assert!(left.is_empty() || left == ["full"], "{left:?}");
+    }
+
+    #[test]
+    fn a_socket_is_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        let p = dir.path().join("s.sock");
+        let _listener = std::os::unix::net::UnixListener::bind(&p).unwrap();
+        let e = check_writable(&p).unwrap_err().to_string();
+        assert_eq!(
+            e,
+            format!(
+                "{}: cannot write: is a socket (only regular files, character devices and FIFOs are written)",
+                p.display()
+            )
+        );
+        assert!(write_file_atomic(&p, b"x").is_err());
+        assert!(fs::symlink_metadata(&p).unwrap().file_type().is_socket());
+        assert_eq!(entries(dir.path()), ["s.sock"]);
+    }
+
+    #[test]
+    fn a_block_device_is_refused() {
+        let dir = tempfile::tempdir().unwrap();
+        // An unused loop device number, in the test's own directory.
+        let Some(p) = mknod(&dir.path().join("blk"), "b", 7, 250) else {
+            eprintln!("skipped: cannot make a block device here (not root)");
+            return;
+        };
+        let e = check_writable(&p).unwrap_err().to_string();
+        assert!(e.ends_with("cannot write: is a block device (only regular files, character devices and FIFOs are written)"), "{e}");
+        assert!(write_file_atomic(&p, b"x").is_err());
+        assert!(
+            fs::symlink_metadata(&p)
+                .unwrap()
+                .file_type()
+                .is_block_device()
+        );
+        assert_eq!(entries(dir.path()), ["blk"]);
     }
 }
