@@ -112,6 +112,17 @@ Report (JSON, nothing rounded; s, Nm, degrees):
   points [{t, x, y, course}]
 Errors name the file, the key (e.g. obstacles[2].radius, 0-based) and the bad value.
 
+Output files (--output, --csv, --plot):
+  - a regular file is replaced by a rename once its new content is complete, keeping its
+    permissions (and owner, where allowed); on any error the old file is left as it was
+  - a file with several hard links is rewritten in place, so all its names get the new
+    content (its old content is put back if that fails)
+  - a symbolic link is followed and kept: its target is replaced, or created when the
+    link dangles (a relative link from the link's directory); a loop of links is an error
+  - a character device (/dev/null) or a FIFO is written directly once the content is
+    made; a FIFO is opened only then, and waits for a reader
+  - a directory, a block device or a socket is refused (exit 2)
+
 Exit codes:
   0   the goal was reached
   1   not reached (stuck, step_limit, unreachable); the report and other outputs are written
