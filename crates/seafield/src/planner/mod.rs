@@ -366,6 +366,9 @@ enum Mode {
         progress_nm: f64,
         /// For a local guide: back to the field once this far from this point.
         leave: Option<(Vec2, f64)>,
+        /// Arc-length spans (Nm) of the path's narrow passages and their approaches,
+        /// where a ship without a turn limit steps exactly along the path.
+        exact: Vec<(f64, f64)>,
     },
     /// Following the edge of the obstacle area.
     Wall {
@@ -664,6 +667,7 @@ impl<'p, 'a> Steps<'p, 'a> {
             path,
             cum,
             progress_nm,
+            exact,
             ..
         } = &self.mode
         {
@@ -673,15 +677,15 @@ impl<'p, 'a> Steps<'p, 'a> {
             let chord = passage::chord_point(path, cum, self.position, s, self.planner.step_nm);
             let next = chord - self.position;
             self.path_hint = (next.norm() > 0.0).then(|| unit_to_course_deg(next));
-            // A ship that can turn at will takes the chord; a turn-limited one pursues a
-            // point a turning radius ahead, so that it starts its turns early, with the
-            // chord as its second choice.
-            let carrot = match self.planner.max_turn_deg {
-                None => chord,
-                Some(_) => {
-                    let look = (2.0 * self.planner.step_nm).max(self.planner.orbit_radius_nm);
-                    point_at(path, cum, s + look)
-                }
+            // The ship pursues a point two steps (or a turning radius) ahead, which rounds
+            // the path's corners smoothly, with the chord as its second choice where a
+            // narrow passage refuses the pursuit's course.
+            let look = (2.0 * self.planner.step_nm).max(self.planner.orbit_radius_nm);
+            let in_passage = exact.iter().any(|&(a, b)| (a..=b).contains(&s));
+            let carrot = if in_passage && self.planner.max_turn_deg.is_none() {
+                chord
+            } else {
+                point_at(path, cum, s + look)
             };
             if let Mode::Guide { progress_nm, .. } = &mut self.mode {
                 *progress_nm = s;
@@ -1199,7 +1203,14 @@ impl Planner<'_> {
             band_nm: self.step_nm + self.orbit_radius_nm,
             step_nm: self.step_nm,
         };
-        guide_mode(passage::through_gaps(&path, &self.index, params), leave)
+        let (path, mid_lines) = passage::through_gaps(&path, &self.index, params);
+        let mut mode = guide_mode(path, leave);
+        if let Mode::Guide { cum, exact, .. } = &mut mode {
+            // From a few steps before the entry, so that the ship is on the path by then.
+            let before = 4.0 * self.step_nm;
+            exact.extend(mid_lines.iter().map(|&i| (cum[i] - before, cum[i + 1])));
+        }
+        mode
     }
 }
 
@@ -1216,6 +1227,7 @@ fn guide_mode(path: Vec<Vec2>, leave: Option<(Vec2, f64)>) -> Mode {
         cum,
         progress_nm: 0.0,
         leave,
+        exact: Vec::new(),
     }
 }
 

@@ -120,15 +120,17 @@ pub(super) struct PassageParams {
 }
 
 /// `path` with each narrow passage it squeezes through replaced by the passage's
-/// mid-line, where the new legs keep the clearance; other parts are unchanged.
+/// mid-line, where the new legs keep the clearance; other parts are unchanged. Also the
+/// index of each mid-line's first point (the leg from it to the next is the mid-line).
 pub(super) fn through_gaps(
     path: &[Vec2],
     index: &ObstacleIndex<'_>,
     p: PassageParams,
-) -> Vec<Vec2> {
+) -> (Vec<Vec2>, Vec<usize>) {
     let Some(&first) = path.first() else {
-        return Vec::new();
+        return (Vec::new(), Vec::new());
     };
+    let mut mid_lines = Vec::new();
     let clear = |a: Vec2, b: Vec2| index.segment_nearest_below(a, b, p.clear_nm).is_none();
     let roomy = |q: Vec2| {
         index
@@ -156,6 +158,7 @@ pub(super) fn through_gaps(
                 // Rejoin the path at the first vertex after the gap that the exit sees.
                 for j in i + 1..path.len().min(i + 4) {
                     if clear(exit, path[j]) {
+                        mid_lines.push(out.len());
                         out.extend([entry, exit]);
                         next = j;
                         if j > i + 1 || path[j] != exit {
@@ -171,7 +174,7 @@ pub(super) fn through_gaps(
         }
         i = next;
     }
-    out
+    (out, mid_lines)
 }
 
 /// The point of `path` ahead of arc length `from_nm` that is exactly `step_nm` from `p`
@@ -264,8 +267,9 @@ mod tests {
             band_nm: 0.1,
             step_nm: 1.0 / 12.0,
         };
-        let out = through_gaps(&path, &index, p);
+        let (out, mid_lines) = through_gaps(&path, &index, p);
         assert_eq!(out.len(), 4, "{out:?}");
+        assert_eq!(mid_lines, [1]);
         assert_eq!(out[0], path[0]);
         assert_eq!(out[3], path[1]);
         // Entry and exit on the mid-line (x = 0), in the path's direction (north).
@@ -293,6 +297,6 @@ mod tests {
             band_nm: 0.1,
             step_nm: 0.1,
         };
-        assert_eq!(through_gaps(&path, &index, p), path.to_vec());
+        assert_eq!(through_gaps(&path, &index, p), (path.to_vec(), vec![]));
     }
 }
