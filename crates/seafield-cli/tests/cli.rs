@@ -679,6 +679,52 @@ fn a_self_intersecting_polygon() {
     );
 }
 
+/// Distance from `(x, y)` to the rectangle `[x0, x1] × [y0, y1]` (0 inside).
+fn rectangle_distance((x, y): (f64, f64), [x0, y0, x1, y1]: [f64; 4]) -> f64 {
+    let dx = (x0 - x).max(x - x1).max(0.0);
+    let dy = (y0 - y).max(y - y1).max(0.0);
+    dx.hypot(dy)
+}
+
+#[test]
+fn a_rectangle_with_a_repeated_vertex_is_planned_around() {
+    // Across the straight track, written with a repeated vertex, closed, as charts do.
+    for (i, vertices) in [
+        "[[-1, 5], [1, 5], [1, 5], [1, 7], [-1, 7]]",
+        "[[-1, 5], [1, 5], [1, 7], [1, 7], [-1, 7], [-1, 5]]",
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let dir = tempfile::tempdir().unwrap();
+        let text = good_with(
+            "vertices = [[-6, 4], [-4, 4], [-4, 8], [-6, 8]]",
+            &format!("vertices = {vertices}"),
+        );
+        let name = format!("rect{i}.toml");
+        write(dir.path(), &name, text);
+        let r = run_in(dir.path(), &["plan", &name, "--output", "report.json"]);
+        assert!(r.code == 0 || r.code == 1, "exit {}: {}", r.code, r.stderr);
+        let report = read_json(&dir.path().join("report.json"));
+        assert_eq!(report["status"], "reached", "{vertices}: {report}");
+        let points = report["points"].as_array().unwrap();
+        let nearest = points
+            .iter()
+            .map(|p| rectangle_distance((num(&p["x"]), num(&p["y"])), [-1.0, 5.0, 1.0, 7.0]))
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            nearest >= 1.0,
+            "{vertices}: a point {nearest} Nm from the rectangle"
+        );
+        assert!(
+            nearest < 1.5,
+            "{vertices}: the route never came near it ({nearest} Nm)"
+        );
+        assert!(num(&report["min_clearance_nm"]) >= 1.0, "{report}");
+        assert_eq!(report["min_clearance_obstacle"], 1, "{report}");
+    }
+}
+
 #[test]
 fn a_start_inside_an_obstacle() {
     expect_invalid(

@@ -424,6 +424,47 @@ fn missing_tables_and_keys() {
 }
 
 #[test]
+fn a_repeated_vertex_is_the_same_polygon() {
+    let rectangle = [[6.0, 4.0], [8.0, 4.0], [8.0, 8.0], [6.0, 8.0]].map(|[x, y]| Vec2::new(x, y));
+    for vertices in [
+        "[[6, 4], [8, 4], [8, 4], [8, 8], [6, 8]]",
+        "[[6, 4], [8, 4], [8, 8], [8, 8.000000000001], [6, 8], [6, 4]]",
+        "[[6, 4], [6, 4], [8, 4], [8, 8], [6, 8], [6, 4], [6, 4]]",
+        // Clockwise.
+        "[[6, 4], [6, 8], [6, 8], [8, 8], [8, 4]]",
+    ] {
+        let toml = with(&format!(
+            "[[obstacles]]\nkind = \"polygon\"\nvertices = {vertices}\n"
+        ));
+        let json = format!(
+            r#"{{"ship": {{"position": [0, 0], "course": 0, "speed": 10}}, "goal": {{"position": [0, 12]}},
+                "obstacles": [{{"kind": "polygon", "vertices": {vertices}}}]}}"#
+        );
+        for (text, format) in [(toml, Format::Toml), (json, Format::Json)] {
+            let s = parse_scenario(&text, format).unwrap_or_else(|e| panic!("{vertices}: {e}"));
+            let Obstacle::Polygon(p) = &s.obstacles[0] else {
+                panic!("not a polygon")
+            };
+            assert_eq!(p.vertices().len(), 4, "{vertices}");
+            for v in rectangle {
+                assert!(p.vertices().contains(&v), "{vertices}: {:?}", p.vertices());
+            }
+            assert_eq!(p.area_nm2(), 8.0);
+        }
+    }
+    // A straight edge split in two is accepted and kept.
+    let s = parse_scenario(
+        &with("[[obstacles]]\nkind = \"polygon\"\nvertices = [[6, 4], [7, 4], [8, 4], [8, 8], [6, 8]]\n"),
+        Format::Toml,
+    )
+    .unwrap();
+    let Obstacle::Polygon(p) = &s.obstacles[0] else {
+        panic!("not a polygon")
+    };
+    assert_eq!(p.vertices().len(), 5);
+}
+
+#[test]
 fn positions_need_two_components() {
     assert_eq!(
         toml_err(&replaced("position = [0, 0]", "position = [0, 0, 1]")),
@@ -558,13 +599,29 @@ fn values_the_planner_cannot_use() {
         toml_err(&with(
             "[[obstacles]]\nkind = \"polygon\"\nvertices = [[4, 4], [5, 5], [4, 4]]\n"
         )),
-        "obstacles[0].vertices = 2 distinct vertices: a polygon needs at least 3"
+        "obstacles[0].vertices = 3 vertices, 2 distinct: a polygon needs at least 3"
+    );
+    assert_eq!(
+        toml_err(&with(
+            "[[obstacles]]\nkind = \"polygon\"\nvertices = [[4, 4], [5, 5], [5, 5], [5, 5.0000000000005], [4, 4]]\n"
+        )),
+        "obstacles[0].vertices = 5 vertices, 2 distinct: a polygon needs at least 3"
     );
     assert_eq!(
         toml_err(&with(
             "[[obstacles]]\nkind = \"polygon\"\nvertices = [[5, 3], [15, 3], [15, 13], [10, -2], [5, 13]]\n"
         )),
-        "obstacles[0].vertices = 5 vertices: self-intersecting: edge 0 crosses edge 3"
+        "obstacles[0].vertices = 5 vertices: self-intersecting: the edge from vertices[0] to \
+         vertices[1] crosses the edge from vertices[3] to vertices[4]"
+    );
+    // Edges are counted as written, repeats and a closing vertex included, whatever the
+    // winding: written edges 1 ([10, 10] to [12, 12]) and 4 ([12, 10] to [10, 12]) cross.
+    assert_eq!(
+        toml_err(&with(
+            "[[obstacles]]\nkind = \"polygon\"\nvertices = [[10, 10], [10, 10], [12, 12], [12, 12], [12, 10], [10, 12], [10, 10]]\n"
+        )),
+        "obstacles[0].vertices = 7 vertices: self-intersecting: the edge from vertices[1] to \
+         vertices[2] crosses the edge from vertices[4] to vertices[5]"
     );
     assert_eq!(
         toml_err(&with(

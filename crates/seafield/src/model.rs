@@ -384,26 +384,32 @@ fn validate_obstacle(i: usize, o: &Obstacle) -> Result<(), ValidationError> {
             for q in v {
                 finite_point(&field, *q)?;
             }
+            // The count as written: repeats and a closing vertex are in the file too.
+            let written = p.written_len();
+            let count = format!("{written} vertices");
             if v.len() < 3 {
-                return Err(bad(
-                    field,
-                    format!("{} distinct vertices", v.len()),
-                    "a polygon needs at least 3",
-                ));
+                let value = if written == v.len() {
+                    format!("{written} distinct vertices")
+                } else {
+                    format!("{count}, {} distinct", v.len())
+                };
+                return Err(bad(field, value, "a polygon needs at least 3"));
             }
             if let Some((a, b)) = p.self_intersection() {
+                let (a, b) = (p.written_edge(a), p.written_edge(b));
+                let edge = |j: usize| format!("vertices[{j}] to vertices[{}]", (j + 1) % written);
                 return Err(bad(
                     field,
-                    format!("{} vertices", v.len()),
-                    format!("self-intersecting: edge {a} crosses edge {b}"),
+                    count,
+                    format!(
+                        "self-intersecting: the edge from {} crosses the edge from {}",
+                        edge(a.min(b)),
+                        edge(a.max(b))
+                    ),
                 ));
             }
             if p.area_nm2() <= 0.0 {
-                return Err(bad(
-                    field,
-                    format!("{} vertices", v.len()),
-                    "the polygon has zero area",
-                ));
+                return Err(bad(field, count, "the polygon has zero area"));
             }
             Ok(())
         }

@@ -16,24 +16,76 @@ pub struct Circle {
     pub radius_nm: f64,
 }
 
+/// Two vertices of a polygon ring closer than this fraction of the polygon's extent (the
+/// larger side of its bounding box) are the same vertex: the ring keeps one of them.
+pub const VERTEX_TOLERANCE_RELATIVE: f64 = 1e-12;
+
 /// A simple polygon obstacle (a shoal, a coastline), stored as an open, counter-clockwise ring.
+///
+/// It remembers how its ring was written ([`Polygon::written_len`],
+/// [`Polygon::written_edge`]) so that errors can speak of the vertices as the user gave them.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Polygon {
     vertices: Vec<Vec2>,
+    /// For each stored edge `vertices[k] -> vertices[k + 1]`, the index of the edge of the
+    /// ring as written (edge `j` joins written vertices `j` and `j + 1`, the last one the
+    /// last and the first) that it is.
+    written_edges: Vec<usize>,
+    written_len: usize,
 }
 
 impl Polygon {
     /// A polygon from its ring, given open or closed (first vertex repeated) and in either
-    /// winding; it is stored open and counter-clockwise. Validity (at least 3 vertices, not
+    /// winding; it is stored open and counter-clockwise.
+    ///
+    /// The ring is normalised first: a vertex equal to the one before it (exactly, or within
+    /// [`VERTEX_TOLERANCE_RELATIVE`] times the polygon's extent), and vertices at the end
+    /// equal to the first (a closed ring), are dropped, so that a repeated vertex is the
+    /// same polygon. Collinear vertices are kept. Validity (at least 3 vertices, not
     /// self-intersecting, finite) is checked by [`crate::Scenario::validate`], not here.
-    pub fn new(mut vertices: Vec<Vec2>) -> Self {
-        if vertices.len() > 1 && vertices.first() == vertices.last() {
-            vertices.pop();
+    pub fn new(written: Vec<Vec2>) -> Self {
+        let written_len = written.len();
+        let tolerance = VERTEX_TOLERANCE_RELATIVE * extent(&written);
+        let same = |a: Vec2, b: Vec2| a == b || a.distance(b) <= tolerance;
+        // Each kept vertex with the last written index of its run of repeats: the edge
+        // leaving that index is the one that reaches the next kept vertex.
+        let mut kept: Vec<(Vec2, usize)> = Vec::with_capacity(written.len());
+        for (j, &v) in written.iter().enumerate() {
+            match kept.last_mut() {
+                Some((last, end)) if same(*last, v) => *end = j,
+                _ => kept.push((v, j)),
+            }
         }
+        while kept.len() > 1 && same(kept[0].0, kept[kept.len() - 1].0) {
+            kept.pop();
+        }
+        let mut vertices: Vec<Vec2> = kept.iter().map(|(v, _)| *v).collect();
+        let mut written_edges: Vec<usize> = kept.iter().map(|(_, end)| *end).collect();
         if signed_area(&vertices) < 0.0 {
+            // Reversed, stored edge k joins forward vertices n-1-k and n-2-k: forward edge
+            // n-2-k (mod n).
+            let n = vertices.len();
             vertices.reverse();
+            written_edges = (0..n).map(|k| written_edges[(2 * n - 2 - k) % n]).collect();
         }
-        Polygon { vertices }
+        Polygon {
+            vertices,
+            written_edges,
+            written_len,
+        }
+    }
+    /// How many vertices the ring had as written, repeats and a closing vertex included.
+    pub fn written_len(&self) -> usize {
+        self.written_len
+    }
+    /// The index of stored edge `k` (from `vertices()[k]` to the next) in the ring as
+    /// written, where edge `j` joins written vertices `j` and `j + 1` (the last edge, the
+    /// last vertex and the first).
+    ///
+    /// # Panics
+    /// When `k` is not the index of a vertex.
+    pub fn written_edge(&self, k: usize) -> usize {
+        self.written_edges[k]
     }
     /// The vertices, counter-clockwise, open ring.
     pub fn vertices(&self) -> &[Vec2] {
@@ -90,6 +142,19 @@ impl Polygon {
         }
         None
     }
+}
+
+/// The larger side of the bounding box of the finite points (0 for none).
+fn extent(v: &[Vec2]) -> f64 {
+    let finite = || v.iter().filter(|p| p.is_finite());
+    let lo = finite().fold(Vec2::new(f64::INFINITY, f64::INFINITY), |a, p| {
+        Vec2::new(a.x.min(p.x), a.y.min(p.y))
+    });
+    let hi = finite().fold(Vec2::new(f64::NEG_INFINITY, f64::NEG_INFINITY), |a, p| {
+        Vec2::new(a.x.max(p.x), a.y.max(p.y))
+    });
+    let e = (hi.x - lo.x).max(hi.y - lo.y);
+    if e.is_finite() { e } else { 0.0 }
 }
 
 fn signed_area(v: &[Vec2]) -> f64 {
@@ -269,5 +334,136 @@ mod tests {
             unreachable!()
         };
         assert_eq!(sq.self_intersection(), None);
+    }
+
+    fn v(points: &[(f64, f64)]) -> Vec<Vec2> {
+        points.iter().map(|&(x, y)| Vec2::new(x, y)).collect()
+    }
+
+    #[test]
+    fn repeated_vertices_are_dropped_before_anything_else() {
+        let rect = v(&[(0.0, 0.0), (4.0, 0.0), (4.0, 2.0), (0.0, 2.0)]);
+        // Repeated exactly, within the tolerance, several times, and closed: one rectangle.
+        for ring in [
+            v(&[(0.0, 0.0), (4.0, 0.0), (4.0, 0.0), (4.0, 2.0), (0.0, 2.0)]),
+            v(&[(0.0, 0.0), (4.0, 0.0), (4.0, 1e-12), (4.0, 2.0), (0.0, 2.0)]),
+            v(&[
+                (0.0, 0.0),
+                (0.0, 0.0),
+                (4.0, 0.0),
+                (4.0, 2.0),
+                (4.0, 2.0),
+                (4.0, 2.0),
+                (0.0, 2.0),
+            ]),
+            v(&[
+                (0.0, 0.0),
+                (4.0, 0.0),
+                (4.0, 2.0),
+                (0.0, 2.0),
+                (0.0, 0.0),
+                (0.0, 0.0),
+            ]),
+            v(&[
+                (0.0, 0.0),
+                (4.0, 0.0),
+                (4.0, 2.0),
+                (0.0, 2.0),
+                (0.0, 2.0),
+                (1e-12, 0.0),
+            ]),
+        ] {
+            let p = Polygon::new(ring.clone());
+            assert_eq!(p.vertices(), &rect[..], "{ring:?}");
+            assert_eq!(p.written_len(), ring.len());
+            assert_eq!(p.self_intersection(), None, "{ring:?}");
+            assert_eq!(p.area_nm2(), 8.0);
+        }
+        // 1e-9 of the extent is not a repeat: the vertex stays.
+        let p = Polygon::new(v(&[
+            (0.0, 0.0),
+            (4.0, 0.0),
+            (4.0, 4e-9),
+            (4.0, 2.0),
+            (0.0, 2.0),
+        ]));
+        assert_eq!(p.vertices().len(), 5);
+        // The tolerance is relative: a tiny polygon keeps its distinct vertices.
+        let p = Polygon::new(v(&[(0.0, 0.0), (1e-13, 0.0), (1e-13, 1e-13)]));
+        assert_eq!(p.vertices().len(), 3);
+        // Collapsing rings keep what is distinct.
+        assert_eq!(Polygon::new(v(&[(1.0, 1.0); 4])).vertices().len(), 1);
+        let p = Polygon::new(v(&[(1.0, 1.0), (2.0, 2.0), (2.0, 2.0), (1.0, 1.0)]));
+        assert_eq!((p.vertices().len(), p.written_len()), (2, 4));
+    }
+
+    #[test]
+    fn written_edges_count_the_ring_as_written() {
+        // Clockwise with a repeat: stored reversed and without the repeat, yet every stored
+        // edge knows its index in the file.
+        let p = Polygon::new(v(&[
+            (0.0, 0.0),
+            (0.0, 2.0),
+            (0.0, 2.0),
+            (4.0, 2.0),
+            (4.0, 0.0),
+        ]));
+        let written = v(&[(0.0, 0.0), (0.0, 2.0), (0.0, 2.0), (4.0, 2.0), (4.0, 0.0)]);
+        assert_eq!(p.vertices().len(), 4);
+        for (k, (a, b)) in p.edges().enumerate() {
+            let j = p.written_edge(k);
+            let (c, d) = (written[j], written[(j + 1) % written.len()]);
+            assert!(
+                (a, b) == (c, d) || (a, b) == (d, c),
+                "edge {k} is written {j}"
+            );
+        }
+        let written_edges: Vec<usize> = (0..4).map(|k| p.written_edge(k)).collect();
+        let mut sorted = written_edges.clone();
+        sorted.sort_unstable();
+        assert_eq!(sorted, [0, 2, 3, 4], "{written_edges:?}");
+    }
+
+    #[test]
+    fn collinear_vertices_and_shared_vertices() {
+        // A straight edge split in two (and in three) is a plain rectangle.
+        let p = Polygon::new(v(&[
+            (0.0, 0.0),
+            (2.0, 0.0),
+            (4.0, 0.0),
+            (4.0, 2.0),
+            (3.0, 2.0),
+            (1.0, 2.0),
+            (0.0, 2.0),
+        ]));
+        assert_eq!(p.vertices().len(), 7);
+        assert_eq!(p.self_intersection(), None);
+        assert_eq!(p.area_nm2(), 8.0);
+        // A figure eight through one point (two triangles meeting at a vertex) is refused,
+        // and so is a plain crossing figure eight, with or without repeats.
+        let touching = Polygon::new(v(&[
+            (0.0, 0.0),
+            (2.0, 1.0),
+            (4.0, 0.0),
+            (4.0, 2.0),
+            (2.0, 1.0),
+            (0.0, 2.0),
+        ]));
+        assert!(touching.self_intersection().is_some());
+        let eight = v(&[
+            (0.0, 0.0),
+            (2.0, 2.0),
+            (2.0, 2.0),
+            (2.0, 0.0),
+            (0.0, 2.0),
+            (0.0, 2.0),
+            (0.0, 0.0),
+        ]);
+        let p = Polygon::new(eight.clone());
+        let (a, b) = p.self_intersection().expect("a figure eight");
+        let mut crossing = [p.written_edge(a), p.written_edge(b)];
+        crossing.sort_unstable();
+        // Written edges 0 ((0,0)-(2,2)) and 3 ((2,0)-(0,2)) cross at (1, 1).
+        assert_eq!(crossing, [0, 3]);
     }
 }
