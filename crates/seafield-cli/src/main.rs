@@ -84,7 +84,9 @@ Scenario file (TOML; JSON with the same keys when the name ends in .json):
   repulsion = 0.3                    # ko
   detection_range = 1.5              # Nm, must exceed safety_distance
   safety_distance = 1.0              # Nm, no route comes closer to an obstacle
-  time_step = 30.0                   # s
+  time_step = 30.0                   # s; the step speed × time_step must be at least
+                                     # 1e-9 × the largest |coordinate| of the ship, goal
+                                     # and obstacles (at least 1 Nm), at most 2e6 Nm
   max_steps = 20000
   escape = \"guide\"                   # guide, wall-follow, random, none
   follow_guide = false               # follow the shortest safe path from the start
@@ -97,7 +99,8 @@ Scenario file (TOML; JSON with the same keys when the name ends in .json):
   radius = 0.3                       # Nm
   [[obstacles]]
   kind = \"polygon\"
-  vertices = [[1.0, 1.0], [2.0, 1.0], [2.0, 2.0]]   # Nm, open or closed ring
+  vertices = [[1.0, 1.0], [2.0, 1.0], [2.0, 2.0]]   # Nm, open or closed ring; repeated
+                                     # vertices are dropped, 3 distinct ones needed
   [[vessels]]                        # parsed and validated, not yet avoided
   position = [0.0, 20.0]
   course = 180.0

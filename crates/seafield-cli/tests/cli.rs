@@ -617,6 +617,44 @@ fn a_time_step_that_is_not_positive() {
 }
 
 #[test]
+fn a_time_step_too_small_or_too_large_for_the_coordinates() {
+    expect_invalid(
+        "x.toml",
+        good_with("time_step = 30", "time_step = 1e-20").as_bytes(),
+        &[
+            "planner.time_step = 1e-20: gives a step of 2.78e-23 Nm at 10 kn; the step must be at \
+           least 1.2e-8 Nm at these coordinates (1e-9 × the largest coordinate, at least 1 Nm): \
+           time_step >= 0.00000432 s",
+        ],
+    );
+    expect_invalid(
+        "y.json",
+        GOOD_JSON
+            .replace(
+                r#""detection_range": 1.5"#,
+                r#""detection_range": 1.5, "time_step": 1e300"#,
+            )
+            .as_bytes(),
+        &[
+            "planner.time_step = 1e300: gives a step of 2.78e297 Nm at 10 kn; the step must be at \
+           most 2e6 Nm (the width of the plane): time_step <= 720000000 s",
+        ],
+    );
+    // The bound it prints is enough.
+    let dir = tempfile::tempdir().unwrap();
+    write(
+        dir.path(),
+        "z.toml",
+        good_with("time_step = 30", "time_step = 0.00000432\nmax_steps = 3"),
+    );
+    let r = run_in(dir.path(), &["plan", "z.toml", "--output", "report.json"]);
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    let report = read_json(&dir.path().join("report.json"));
+    assert_eq!(report["status"], "step_limit", "{report}");
+    assert_eq!(report["steps"], 3, "{report}");
+}
+
+#[test]
 fn a_negative_radius() {
     expect_invalid(
         "x.toml",

@@ -557,6 +557,20 @@ fn values_the_planner_cannot_use() {
         "planner.time_step = -30: must be greater than 0"
     );
     assert_eq!(
+        toml_err(&with("[planner]\ntime_step = 1e-20\n")),
+        "planner.time_step = 1e-20: gives a step of 2.78e-23 Nm at 10 kn; the step must be at \
+         least 1.2e-8 Nm at these coordinates (1e-9 × the largest coordinate, at least 1 Nm): \
+         time_step >= 0.00000432 s"
+    );
+    assert_eq!(
+        json_err(
+            r#"{"ship": {"position": [0, 0], "course": 0, "speed": 10}, "goal": {"position": [0, 1]},
+                "planner": {"time_step": 1e300}}"#
+        ),
+        "planner.time_step = 1e300: gives a step of 2.78e297 Nm at 10 kn; the step must be at \
+         most 2e6 Nm (the width of the plane): time_step <= 720000000 s"
+    );
+    assert_eq!(
         toml_err(&with("[planner]\nsafety_distance = -1\n")),
         "planner.safety_distance = -1: must not be negative"
     );

@@ -130,7 +130,10 @@ pub struct PlannerConfig {
     pub detection_range_nm: f64,
     /// The safe passing distance no route may come below, Nm (paper: 1.0).
     pub safety_distance_nm: f64,
-    /// dt, the time step, s.
+    /// dt, the time step, s. The step it gives, V·dt, must be at least
+    /// [`MIN_STEP_RELATIVE`] (1e-9) × the scenario's largest coordinate (at least 1 Nm), so
+    /// that it is resolvable in floating point there, and at most [`MAX_STEP_NM`]
+    /// ([`Scenario::validate`] checks both).
     pub time_step_s: f64,
     /// Largest number of steps before the plan ends as `StepLimit`.
     pub max_steps: usize,
@@ -253,6 +256,40 @@ fn finite_point(field: &str, p: Vec2) -> Result<(), ValidationError> {
     Ok(())
 }
 
+/// Smallest step V·dt accepted, as a fraction of the scenario's scale: the largest
+/// |coordinate| of the ship, the goal and the obstacles (a circle's centre ± its radius),
+/// and at least 1 Nm. A step of 1e-9 of the coordinates is still some four million units
+/// in the last place of an f64 there, so positions advance by the step and not by rounding;
+/// anything smaller cannot be resolved, or plans a metre's route in millions of steps.
+pub const MIN_STEP_RELATIVE: f64 = 1e-9;
+
+/// Largest step V·dt accepted, Nm: twice [`MAX_COORDINATE_NM`], the width of the plane of
+/// accepted coordinates. A longer step leaves it in one step (and an infinite one is not a
+/// step at all).
+pub const MAX_STEP_NM: f64 = 2.0 * MAX_COORDINATE_NM;
+
+/// Relative slack of the step bounds, so that a bound printed with three digits passes.
+const STEP_BOUND_SLACK: f64 = 1e-10;
+
+/// `v` with three significant digits, rounded up when `up` (so that a printed lower bound
+/// is still one), as [`fmt_num`] writes numbers.
+fn fmt3(v: f64, up: bool) -> String {
+    if !v.is_finite() || v == 0.0 {
+        return fmt_num(v);
+    }
+    let short: f64 = format!("{v:.2e}").parse().unwrap_or(v);
+    // Rounding noise (3.6000000000000003e-6) is not worth a digit: the bound it prints
+    // is checked with the same relative slack.
+    let short = if up && short < v * (1.0 - STEP_BOUND_SLACK) {
+        // One unit in the third digit more.
+        let unit = 10f64.powi(v.abs().log10().floor() as i32 - 2);
+        format!("{:.2e}", short + unit).parse().unwrap_or(v)
+    } else {
+        short
+    };
+    fmt_num(short)
+}
+
 fn distance(field: &str, v: f64) -> Result<(), ValidationError> {
     non_negative(field, v)?;
     if v <= MAX_COORDINATE_NM {
@@ -321,8 +358,10 @@ impl Scenario {
     /// # Errors
     /// The first bad value: non-finite numbers, speed or time step not positive, negative
     /// radii or distances, a detection range not greater than the safety distance, a polygon
-    /// with fewer than 3 vertices, zero area or crossing edges, and a start or goal inside an
-    /// obstacle or closer to one than the safety distance.
+    /// with fewer than 3 distinct vertices, zero area or crossing edges, a step V·dt shorter
+    /// than [`MIN_STEP_RELATIVE`] × [`Scenario::coordinate_scale_nm`] or longer than
+    /// [`MAX_STEP_NM`], and a start or goal inside an obstacle or closer to one than the
+    /// safety distance.
     pub fn validate(&self) -> Result<(), ValidationError> {
         let s = &self.ship;
         finite_point("ship.position", s.position)?;
@@ -337,6 +376,7 @@ impl Scenario {
         for (i, o) in self.obstacles.iter().enumerate() {
             validate_obstacle(i, o)?;
         }
+        self.validate_step()?;
         for (i, v) in self.vessels.iter().enumerate() {
             finite_point(&format!("vessels[{i}].position"), v.position)?;
             finite(&format!("vessels[{i}].course"), v.course_deg)?;
@@ -367,6 +407,64 @@ impl Scenario {
                     ));
                 }
             }
+        }
+        Ok(())
+    }
+}
+
+impl Scenario {
+    /// The scale of the scenario, Nm: the largest |coordinate| of the ship, the goal and the
+    /// obstacles (a circle's centre ± its radius), and at least 1 Nm.
+    pub fn coordinate_scale_nm(&self) -> f64 {
+        let mut scale = 1.0_f64;
+        let mut see = |p: Vec2, r: f64| scale = scale.max(p.x.abs() + r).max(p.y.abs() + r);
+        see(self.ship.position, 0.0);
+        see(self.goal.position, 0.0);
+        for o in &self.obstacles {
+            match o {
+                Obstacle::Circle(c) => see(c.center, c.radius_nm),
+                Obstacle::Polygon(p) => p.vertices().iter().for_each(|&v| see(v, 0.0)),
+            }
+        }
+        scale
+    }
+
+    /// The step V·dt must be at least [`MIN_STEP_RELATIVE`] × [`Self::coordinate_scale_nm`]
+    /// and at most [`MAX_STEP_NM`]; the speed and time step are already known positive.
+    fn validate_step(&self) -> Result<(), ValidationError> {
+        let (speed, dt) = (self.ship.speed_kn, self.planner.time_step_s);
+        let step = crate::units::distance_nm(speed, dt);
+        let min = MIN_STEP_RELATIVE * self.coordinate_scale_nm();
+        let gives = format!(
+            "gives a step of {} Nm at {} kn",
+            fmt3(step, false),
+            fmt_num(speed)
+        );
+        if step.is_finite() && step < min * (1.0 - STEP_BOUND_SLACK) {
+            let min_dt = min * crate::units::SECONDS_PER_HOUR / speed;
+            return Err(bad(
+                "planner.time_step",
+                fmt_num(dt),
+                format!(
+                    "{gives}; the step must be at least {} Nm at these coordinates \
+                     ({MIN_STEP_RELATIVE:e} × the largest coordinate, at least 1 Nm): \
+                     time_step >= {} s",
+                    fmt3(min, true),
+                    fmt3(min_dt, true)
+                ),
+            ));
+        }
+        if step > MAX_STEP_NM {
+            let max_dt = MAX_STEP_NM * crate::units::SECONDS_PER_HOUR / speed;
+            return Err(bad(
+                "planner.time_step",
+                fmt_num(dt),
+                format!(
+                    "{gives}; the step must be at most {MAX_STEP_NM:e} Nm (the width of the \
+                     plane): time_step <= {} s",
+                    fmt3(max_dt, false)
+                ),
+            ));
         }
         Ok(())
     }
@@ -470,6 +568,84 @@ mod tests {
             Vec2::new(1.0, 0.0),
         ])));
         assert_eq!(s.validate().unwrap_err().field, "obstacles[1].vertices");
+    }
+
+    #[test]
+    fn a_step_too_short_for_the_coordinates_is_refused() {
+        let mut s = scenario();
+        s.planner.time_step_s = 1e-20;
+        let e = s.validate().unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "planner.time_step = 1e-20: gives a step of 2.78e-23 Nm at 10 kn; the step must be \
+             at least 1e-8 Nm at these coordinates (1e-9 × the largest coordinate, at least \
+             1 Nm): time_step >= 0.0000036 s"
+        );
+        s.planner.time_step_s = 3.6e-6;
+        assert_eq!(s.validate(), Ok(()));
+        // The bound follows the coordinates: at 12 kn the step is dt / 300 Nm; 1e-9 × 10 Nm
+        // (the goal) here, so dt >= 3e-6 s; with the goal at 1000 Nm, dt >= 3e-4 s.
+        let mut s = scenario();
+        s.ship.speed_kn = 12.0;
+        s.planner.time_step_s = 3e-6;
+        assert_eq!(s.validate(), Ok(()));
+        s.planner.time_step_s = 2.99e-6;
+        assert_eq!(s.validate().unwrap_err().field, "planner.time_step");
+        s.planner.time_step_s = 3e-6;
+        s.goal.position = Vec2::new(0.0, 1e3);
+        assert_eq!(
+            s.validate().unwrap_err().problem,
+            "gives a step of 1e-8 Nm at 12 kn; the step must be at least 0.000001 Nm at these \
+             coordinates (1e-9 × the largest coordinate, at least 1 Nm): time_step >= 0.0003 s"
+        );
+        s.planner.time_step_s = 3e-4;
+        assert_eq!(s.validate(), Ok(()));
+        s.planner.time_step_s = 2.99e-4;
+        assert_eq!(s.validate().unwrap_err().field, "planner.time_step");
+        // A circle's extent counts.
+        let mut s = scenario();
+        s.obstacles = vec![Obstacle::Circle(Circle {
+            center: Vec2::new(-3e4, 0.0),
+            radius_nm: 2e4,
+        })];
+        assert_eq!(s.coordinate_scale_nm(), 5e4);
+        // A printed bound that is rounded up is still a bound.
+        s.ship.speed_kn = 7.0;
+        s.planner.time_step_s = 1e-9;
+        let e = s.validate().unwrap_err();
+        let min_dt: f64 = e
+            .problem
+            .rsplit(">= ")
+            .next()
+            .unwrap()
+            .trim_end_matches(" s")
+            .parse()
+            .unwrap();
+        assert!(min_dt > 5e4 * 1e-9 * 3600.0 / 7.0, "{e}");
+        s.planner.time_step_s = min_dt;
+        assert_eq!(s.validate(), Ok(()));
+    }
+
+    #[test]
+    fn a_step_beyond_the_plane_is_refused() {
+        let mut s = scenario();
+        s.planner.time_step_s = 1e300;
+        assert!(
+            s.validate()
+                .unwrap_err()
+                .to_string()
+                .starts_with("planner.time_step = 1e300: gives a step of 2.78e297 Nm at 10 kn; ")
+        );
+        s.planner.time_step_s = 1e308;
+        assert_eq!(
+            s.validate().unwrap_err().to_string(),
+            "planner.time_step = 1e308: gives a step of inf Nm at 10 kn; the step must be at \
+             most 2e6 Nm (the width of the plane): time_step <= 720000000 s"
+        );
+        s.planner.time_step_s = 7.2e8;
+        assert_eq!(s.validate(), Ok(()));
+        s.planner.time_step_s = 7.21e8;
+        assert_eq!(s.validate().unwrap_err().field, "planner.time_step");
     }
 
     #[test]
