@@ -79,6 +79,11 @@ Scenario file (TOML; JSON with the same keys when the name ends in .json):
   [goal]
   position = [0.0, 12.0]             # Nm
   radius = 0.2                       # optional, Nm: reached within this distance
+                                     # (d1). The start must be at least safety_distance
+                                     # from every obstacle; the goal must not be inside
+                                     # one, and some point within d1 of it must be at
+                                     # least safety_distance + 1e-9 Nm from every one (for
+                                     # a single obstacle: goal clearance > safety - d1)
   [planner]                          # optional; these are the defaults
   attraction = 1.0                   # kp
   repulsion = 0.3                    # ko

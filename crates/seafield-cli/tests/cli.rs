@@ -778,9 +778,48 @@ fn a_goal_within_the_safety_distance_of_an_obstacle() {
         "x.toml",
         good_with("center = [3.0, 6.0]", "center = [1.0, 12.0]").as_bytes(),
         &[
-            "goal.position = [0, 12]: is 0.500 Nm from obstacles[0], closer than the safety distance (1 Nm)",
+            "goal.position = [0, 12]: is 0.500 Nm from obstacles[0], so no point within \
+             goal.radius (0.2 Nm) of it keeps the safety distance (1 Nm)",
         ],
     );
+    // A start 1e-9 Nm inside the safety distance prints the digits that show it.
+    expect_invalid(
+        "y.toml",
+        good_with(
+            "center = [3.0, 6.0]\nradius = 0.5",
+            "center = [0.0, 2.0]\nradius = 1.000000001",
+        )
+        .as_bytes(),
+        &[
+            "ship.position = [0, 0]: is 0.999999999 Nm from obstacles[0], closer than the safety distance (1 Nm)",
+        ],
+    );
+    // Two obstacles that each leave a safe part of the goal's disk, but not both at once.
+    expect_invalid(
+        "z.toml",
+        good_with(
+            "center = [3.0, 6.0]\nradius = 0.5",
+            "center = [-1.35, 12.0]\nradius = 0.5\n[[obstacles]]\nkind = \"circle\"\ncenter = [1.35, 12.0]\nradius = 0.5",
+        )
+        .as_bytes(),
+        &["goal.position = [0, 12]: no point within goal.radius (0.2 Nm) of it keeps the safety \
+           distance (1 Nm) from obstacles[0] and obstacles[1] at once"],
+    );
+}
+
+#[test]
+fn a_goal_with_a_safe_part_of_its_disk_is_planned() {
+    // The goal is 0.85 Nm from the circle: the part of its disk south of 11.85 is safe.
+    let dir = tempfile::tempdir().unwrap();
+    write(
+        dir.path(),
+        "x.toml",
+        good_with("center = [3.0, 6.0]", "center = [0.0, 13.35]"),
+    );
+    let r = run_in(dir.path(), &["plan", "x.toml", "--output", "report.json"]);
+    assert!(r.code == 0 || r.code == 1, "exit {}: {}", r.code, r.stderr);
+    let report = read_json(&dir.path().join("report.json"));
+    assert!(num(&report["min_clearance_nm"]) >= 1.0, "{report}");
 }
 
 #[test]

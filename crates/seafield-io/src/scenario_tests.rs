@@ -647,7 +647,8 @@ fn values_the_planner_cannot_use() {
         toml_err(&with(
             "[[obstacles]]\nkind = \"circle\"\ncenter = [0.5, 12]\nradius = 0.2\n"
         )),
-        "goal.position = [0, 12]: is 0.300 Nm from obstacles[0], closer than the safety distance (1 Nm)"
+        "goal.position = [0, 12]: is 0.300 Nm from obstacles[0], so no point within goal.radius \
+         (0.2 Nm) of it keeps the safety distance (1 Nm)"
     );
     assert_eq!(
         toml_err(&with(

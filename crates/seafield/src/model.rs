@@ -6,7 +6,7 @@
 //! seconds, turn rates in degrees per minute.
 
 use crate::geometry::Vec2;
-use crate::obstacle::{Circle, Obstacle};
+use crate::obstacle::{Circle, Nearest, Obstacle};
 
 /// Own ship at the start of the plan.
 #[derive(Clone, Debug, PartialEq)]
@@ -226,6 +226,28 @@ pub fn fmt_num(v: f64) -> String {
     }
 }
 
+/// `v`, which is below `limit`, with enough significant digits (3 to 17) that it does not
+/// print as `limit` does: a clearance 1e-9 Nm short of 1 Nm is not "1.000".
+fn fmt_below(v: f64, limit: f64) -> String {
+    let limit: f64 = limit.to_string().parse().unwrap_or(limit);
+    for digits in 3..=17 {
+        let decimals = if v == 0.0 || !v.is_finite() {
+            digits - 1
+        } else {
+            (digits as i32 - 1 - v.abs().log10().floor() as i32).max(0) as usize
+        };
+        let s = format!("{v:.decimals$}");
+        if s.parse::<f64>().is_ok_and(|x| x != limit) {
+            return s;
+        }
+    }
+    v.to_string()
+}
+
+/// Extra clearance, Nm, beyond the safety distance of a goal's safe point that is not the
+/// goal itself ([`Scenario::goal_safe_point`]): the planner's slack against rounding.
+pub const SAFE_POINT_MARGIN_NM: f64 = 1e-9;
+
 fn fmt_point(p: Vec2) -> String {
     format!("[{}, {}]", fmt_num(p.x), fmt_num(p.y))
 }
@@ -384,31 +406,153 @@ impl Scenario {
             non_negative(&format!("vessels[{i}].radius"), v.radius_nm)?;
         }
         let safety = self.planner.safety_distance_nm;
-        for (field, p) in [
-            ("ship.position", s.position),
-            ("goal.position", self.goal.position),
-        ] {
-            for (i, o) in self.obstacles.iter().enumerate() {
-                let c = o.clearance_nm(p);
-                if c == 0.0 {
-                    return Err(bad(
-                        field,
-                        fmt_point(p),
-                        format!("is inside obstacles[{i}]"),
-                    ));
-                }
-                if c < safety {
-                    return Err(bad(
-                        field,
-                        fmt_point(p),
-                        format!(
-                            "is {c:.3} Nm from obstacles[{i}], closer than the safety distance ({safety} Nm)"
-                        ),
-                    ));
-                }
+        let start = s.position;
+        for (i, o) in self.obstacles.iter().enumerate() {
+            let c = o.clearance_nm(start);
+            if c == 0.0 {
+                return Err(bad(
+                    "ship.position",
+                    fmt_point(start),
+                    format!("is inside obstacles[{i}]"),
+                ));
+            }
+            if c < safety {
+                return Err(bad(
+                    "ship.position",
+                    fmt_point(start),
+                    format!(
+                        "is {} Nm from obstacles[{i}], closer than the safety distance ({safety} Nm)",
+                        fmt_below(c, safety)
+                    ),
+                ));
             }
         }
-        Ok(())
+        self.validate_goal()
+    }
+
+    /// The goal must not be inside an obstacle, and some point within goal.radius (d1) of it
+    /// must keep the safety distance: see [`Scenario::goal_safe_point`].
+    fn validate_goal(&self) -> Result<(), ValidationError> {
+        let (g, d1) = (self.goal.position, self.goal.radius_nm);
+        let safety = self.planner.safety_distance_nm;
+        let mut near = Vec::new();
+        for (i, o) in self.obstacles.iter().enumerate() {
+            let c = o.clearance_nm(g);
+            if c == 0.0 {
+                return Err(bad(
+                    "goal.position",
+                    fmt_point(g),
+                    format!("is inside obstacles[{i}]"),
+                ));
+            }
+            if c + d1 < safety + SAFE_POINT_MARGIN_NM {
+                return Err(bad(
+                    "goal.position",
+                    fmt_point(g),
+                    format!(
+                        "is {} Nm from obstacles[{i}], so no point within goal.radius ({} Nm) of \
+                         it keeps the safety distance ({safety} Nm)",
+                        fmt_below(c, safety - d1),
+                        fmt_num(d1)
+                    ),
+                ));
+            }
+            if c < safety {
+                near.push(i);
+            }
+        }
+        if near.is_empty() || self.goal_safe_point().is_some() {
+            return Ok(());
+        }
+        let names: Vec<String> = near.iter().map(|i| format!("obstacles[{i}]")).collect();
+        Err(bad(
+            "goal.position",
+            fmt_point(g),
+            format!(
+                "no point within goal.radius ({} Nm) of it keeps the safety distance ({safety} \
+                 Nm) from {} at once",
+                fmt_num(d1),
+                names.join(" and ")
+            ),
+        ))
+    }
+
+    /// A point within goal.radius (d1) of the goal that keeps the safety distance from every
+    /// obstacle, the one the plan may end at; `None` when there is none.
+    ///
+    /// The rule: the goal itself when it is at least the safety distance from every
+    /// obstacle. Otherwise a point within d1 of it whose clearance is at least the safety
+    /// distance plus [`SAFE_POINT_MARGIN_NM`] from every obstacle: for one obstacle within
+    /// the safety distance, the nearest such point (it exists exactly when the goal's
+    /// clearance exceeds safety − d1 by the margin); with several, one is searched
+    /// (repeated pushes away from the nearest obstacle, then rings of points around the
+    /// goal), and a point returned is always checked. A goal inside an obstacle has none.
+    pub fn goal_safe_point(&self) -> Option<Vec2> {
+        let (g, d1) = (self.goal.position, self.goal.radius_nm);
+        let safety = self.planner.safety_distance_nm;
+        let target = safety + SAFE_POINT_MARGIN_NM;
+        // Clearance is 1-Lipschitz: only obstacles within target + d1 of the goal matter.
+        let mut near: Vec<&Obstacle> = Vec::new();
+        let mut goal_safe = true;
+        for o in &self.obstacles {
+            let c = o.clearance_nm(g);
+            if c == 0.0 || c + d1 < target {
+                return None;
+            }
+            goal_safe &= c >= safety;
+            if c < target + d1 {
+                near.push(o);
+            }
+        }
+        if goal_safe {
+            return Some(g);
+        }
+        // The obstacle nearest to p and its nearest point.
+        let worst = |p: Vec2| {
+            near.iter()
+                .map(|o| o.nearest(p))
+                .min_by(|a, b| a.clearance_nm.total_cmp(&b.clearance_nm))
+        };
+        let safe =
+            |p: Vec2| p.distance(g) <= d1 && worst(p).is_none_or(|n| n.clearance_nm >= target);
+        let push = |p: Vec2, n: Nearest| {
+            let away = p - n.point;
+            let len = away.norm();
+            (len > 0.0).then(|| n.point + away * (target / len))
+        };
+        let mut best: Option<Vec2> = None;
+        for o in &near {
+            let mut p = g;
+            let mut n = o.nearest(g);
+            for _ in 0..32 {
+                let Some(q) = push(p, n) else { break };
+                p = q;
+                if p.distance(g) > d1 {
+                    break;
+                }
+                match worst(p) {
+                    Some(w) if w.clearance_nm < target => n = w,
+                    _ => break,
+                }
+            }
+            if safe(p) && best.is_none_or(|b| p.distance(g) < b.distance(g)) {
+                best = Some(p);
+            }
+        }
+        if best.is_some() {
+            return best;
+        }
+        const RINGS: usize = 32;
+        const DIRECTIONS: usize = 96;
+        (1..=RINGS)
+            .flat_map(|k| {
+                let r = d1 * k as f64 / RINGS as f64;
+                (0..DIRECTIONS).map(move |m| {
+                    let a = std::f64::consts::TAU * m as f64 / DIRECTIONS as f64;
+                    g + Vec2::new(a.cos(), a.sin()) * r
+                })
+            })
+            .find(|&p| safe(p))
     }
 }
 
@@ -646,6 +790,84 @@ mod tests {
         assert_eq!(s.validate(), Ok(()));
         s.planner.time_step_s = 7.21e8;
         assert_eq!(s.validate().unwrap_err().field, "planner.time_step");
+    }
+
+    fn circle(x: f64, y: f64, r: f64) -> Obstacle {
+        Obstacle::Circle(Circle {
+            center: Vec2::new(x, y),
+            radius_nm: r,
+        })
+    }
+
+    #[test]
+    fn a_clearance_just_short_of_the_safety_distance_prints_the_difference() {
+        let mut s = scenario();
+        s.obstacles = vec![circle(0.0, 2.0, 1.0 + 1e-9)];
+        assert_eq!(
+            s.validate().unwrap_err().to_string(),
+            "ship.position = [0, 0]: is 0.999999999 Nm from obstacles[0], closer than the \
+             safety distance (1 Nm)"
+        );
+        // Far enough off, three digits.
+        s.obstacles = vec![circle(0.0, 1.2, 0.5)];
+        assert_eq!(
+            s.validate().unwrap_err().problem,
+            "is 0.700 Nm from obstacles[0], closer than the safety distance (1 Nm)"
+        );
+        // The goal's bound is the safety distance less its radius, 0.8 Nm here.
+        let mut s = scenario();
+        s.obstacles = vec![circle(0.0, 11.3 - 1e-9, 0.5)];
+        assert_eq!(
+            s.validate().unwrap_err().to_string(),
+            "goal.position = [0, 10]: is 0.799999999 Nm from obstacles[0], so no point within \
+             goal.radius (0.2 Nm) of it keeps the safety distance (1 Nm)"
+        );
+        assert_eq!(s.goal_safe_point(), None);
+    }
+
+    #[test]
+    fn a_goal_with_a_safe_part_of_its_disk_is_accepted() {
+        let mut s = scenario();
+        // 0.85 Nm north of the goal: the safe point is 0.15 Nm (and the margin) south of it.
+        s.obstacles = vec![circle(0.0, 11.35, 0.5)];
+        assert_eq!(s.validate(), Ok(()));
+        let p = s.goal_safe_point().unwrap();
+        let expected = 11.35 - 0.5 - 1.0 - SAFE_POINT_MARGIN_NM;
+        assert!(p.x.abs() < 1e-15 && (p.y - expected).abs() < 1e-12, "{p:?}");
+        assert!(s.obstacles[0].clearance_nm(p) >= 1.0 + 0.5 * SAFE_POINT_MARGIN_NM);
+        // Safe already: the goal itself.
+        s.obstacles = vec![circle(0.0, 11.5, 0.5)];
+        assert_eq!(s.goal_safe_point(), Some(s.goal.position));
+        // A goal inside an obstacle is refused even when its disk reaches a safe part.
+        s.goal.radius_nm = 3.0;
+        s.obstacles = vec![circle(0.0, 10.0, 0.1)];
+        assert_eq!(
+            s.validate().unwrap_err().to_string(),
+            "goal.position = [0, 10]: is inside obstacles[0]"
+        );
+        assert_eq!(s.goal_safe_point(), None);
+    }
+
+    #[test]
+    fn two_obstacles_near_the_goal() {
+        let mut s = scenario();
+        // North and east of the goal: the safe part is to the south-west, found by pushes.
+        s.obstacles = vec![circle(0.0, 11.35, 0.5), circle(1.4, 10.0, 0.5)];
+        assert_eq!(s.validate(), Ok(()));
+        let p = s.goal_safe_point().unwrap();
+        assert!(p.distance(s.goal.position) <= 0.2, "{p:?}");
+        for o in &s.obstacles {
+            assert!(o.clearance_nm(p) >= 1.0, "{p:?}");
+        }
+        assert!(p.x < 0.0 && p.y < 10.0, "{p:?}");
+        // Each alone leaves a safe part, both at once leave none: west and east.
+        s.obstacles = vec![circle(-1.35, 10.0, 0.5), circle(1.35, 10.0, 0.5)];
+        assert_eq!(s.goal_safe_point(), None);
+        assert_eq!(
+            s.validate().unwrap_err().to_string(),
+            "goal.position = [0, 10]: no point within goal.radius (0.2 Nm) of it keeps the \
+             safety distance (1 Nm) from obstacles[0] and obstacles[1] at once"
+        );
     }
 
     #[test]
