@@ -823,6 +823,24 @@ fn a_goal_with_a_safe_part_of_its_disk_is_planned() {
 }
 
 #[test]
+fn json_null_for_a_required_key() {
+    expect_invalid(
+        "x.json",
+        GOOD_JSON
+            .replace(r#""speed": 10"#, r#""speed": null"#)
+            .as_bytes(),
+        &["ship.speed: expected a number, found null"],
+    );
+    expect_invalid(
+        "y.json",
+        GOOD_JSON
+            .replace(r#""radius": 0.5"#, r#""radius": null"#)
+            .as_bytes(),
+        &["obstacles[0].radius: expected a number, found null"],
+    );
+}
+
+#[test]
 fn a_position_with_3_components() {
     expect_invalid(
         "x.toml",

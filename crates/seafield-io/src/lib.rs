@@ -41,8 +41,9 @@
 //! radius = 0.1                        # optional, default 0
 //! ```
 //! JSON has the same keys and nesting (`{"ship": {"position": [0, 0], ...}, "obstacles":
-//! [{"kind": "circle", ...}]}`); `null` is the same as an absent key. Integers are accepted
-//! wherever a number is.
+//! [{"kind": "circle", ...}]}`); `null` is the same as an absent key where the key is
+//! optional, and refused where it is required (`ship.speed: expected a number, found
+//! null`). Integers are accepted wherever a number is.
 //!
 //! # Errors
 //! Every [`ScenarioError`] displays as one line naming the file (when read from one), the

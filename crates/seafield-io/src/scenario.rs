@@ -189,7 +189,18 @@ fn parse(text: &str, format: Format) -> Result<Scenario, Kind> {
             serde_json::from_str::<RawScenario>(text).map_err(|e| diagnose_json(text, &e))?
         }
     };
-    build(raw, format)
+    build(raw, format).map_err(|e| match (format, &e) {
+        // The typed parse reads `null` as an absent key: say which it was.
+        (Format::Json, Kind::MissingKey { path }) => null_required(text, path).unwrap_or(e),
+        (Format::Json, Kind::MissingTable { name, .. }) => null_required(text, name).unwrap_or(e),
+        _ => e,
+    })
+}
+
+/// The error for the required key at `path` of a JSON document when it is `null`.
+fn null_required(text: &str, path: &str) -> Option<Kind> {
+    let value = serde_json::from_str::<serde_json::Value>(text).ok()?;
+    schema::null_required(&Node::from(value), path, Format::Json)
 }
 
 /// Why the typed TOML parse failed: a syntax error, or the first key or value that does not

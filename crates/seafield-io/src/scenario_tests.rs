@@ -150,6 +150,85 @@ fn json_reads_the_same_scenario() {
 }
 
 #[test]
+fn null_for_a_required_key_is_found_null_not_missing() {
+    let ship = r#""ship": {"position": [0, 0], "course": 0, "speed": 10}"#;
+    let goal = r#""goal": {"position": [0, 12]}"#;
+    for (text, message) in [
+        (
+            r#"{"ship": {"position": [0, 0], "course": 0, "speed": null}, GOAL}"#.to_owned(),
+            "ship.speed: expected a number, found null",
+        ),
+        (
+            r#"{"ship": {"position": [0, 0], "course": null, "speed": 10}, GOAL}"#.to_owned(),
+            "ship.course: expected a number, found null",
+        ),
+        (
+            r#"{"ship": {"position": null, "course": 0, "speed": 10}, GOAL}"#.to_owned(),
+            "ship.position: expected [x, y] (an array of 2 numbers), found null",
+        ),
+        (
+            r#"{SHIP, "goal": {"position": null}}"#.to_owned(),
+            "goal.position: expected [x, y] (an array of 2 numbers), found null",
+        ),
+        (
+            r#"{"ship": null, GOAL}"#.to_owned(),
+            "ship: expected an object, found null",
+        ),
+        (r#"{SHIP, "goal": null}"#.to_owned(), "goal: expected an object, found null"),
+        (
+            r#"{SHIP, GOAL, "obstacles": [{"kind": "circle", "center": [5, 5], "radius": 1}, {"kind": null}]}"#.to_owned(),
+            "obstacles[1].kind: expected a string, found null",
+        ),
+        (
+            r#"{SHIP, GOAL, "obstacles": [{"kind": "circle", "center": null, "radius": 1}]}"#.to_owned(),
+            "obstacles[0].center: expected [x, y] (an array of 2 numbers), found null",
+        ),
+        (
+            r#"{SHIP, GOAL, "obstacles": [{"kind": "circle", "center": [5, 5], "radius": null}]}"#.to_owned(),
+            "obstacles[0].radius: expected a number, found null",
+        ),
+        (
+            r#"{SHIP, GOAL, "obstacles": [{"kind": "polygon", "vertices": null}]}"#.to_owned(),
+            "obstacles[0].vertices: expected an array of [x, y] points, found null",
+        ),
+        (
+            r#"{SHIP, GOAL, "vessels": [{"position": null, "course": 0, "speed": 1}]}"#.to_owned(),
+            "vessels[0].position: expected [x, y] (an array of 2 numbers), found null",
+        ),
+        (
+            r#"{SHIP, GOAL, "vessels": [{"position": [1, 1], "course": null, "speed": 1}]}"#.to_owned(),
+            "vessels[0].course: expected a number, found null",
+        ),
+        (
+            r#"{SHIP, GOAL, "vessels": [{"position": [1, 1], "course": 0, "speed": null}]}"#.to_owned(),
+            "vessels[0].speed: expected a number, found null",
+        ),
+    ] {
+        let text = text.replace("SHIP", ship).replace("GOAL", goal);
+        assert_eq!(json_err(&text), message, "{text}");
+    }
+    // Absent is still missing, and null for an optional key is still absent.
+    assert_eq!(
+        json_err(&format!(
+            r#"{{"ship": {{"position": [0, 0], "course": 0}}, {goal}}}"#
+        )),
+        "ship.speed: required key is missing"
+    );
+    assert_eq!(json_err(&format!("{{{goal}}}")), r#"missing "ship" object"#);
+    let s = parse_scenario(
+        &format!(
+            r#"{{{ship}, "goal": {{"position": [0, 12], "radius": null}},
+                "planner": {{"time_step": null, "escape": null}}, "vessels": [{{"position": [1, 1], "course": 0, "speed": 1, "radius": null}}]}}"#
+        ),
+        Format::Json,
+    )
+    .unwrap();
+    assert_eq!(s.goal.radius_nm, DEFAULT_GOAL_RADIUS_NM);
+    assert_eq!(s.planner, PlannerConfig::default());
+    assert_eq!(s.vessels[0].radius_nm, 0.0);
+}
+
+#[test]
 fn the_schema_and_the_raw_structs_agree() {
     // Every key of the schema is accepted by the typed parse (FULL has them all)...
     for (table, keys) in [

@@ -141,6 +141,36 @@ pub(crate) fn find_problem(root: &Node, format: Format) -> Option<ScenarioErrorK
     check(String::new(), root, Ty::Table(TOP), format)
 }
 
+/// The error for a required key that `build` found absent (`ship.speed`,
+/// `obstacles[2].kind`, or a table such as `ship`) when the document has it, as `null`.
+/// JSON's `null` stands for an absent optional key; a required one needs a value.
+pub(crate) fn null_required(root: &Node, path: &str, format: Format) -> Option<ScenarioErrorKind> {
+    let (mut node, mut ty) = (root, Ty::Table(TOP));
+    for segment in path.split('.') {
+        let (key, index) = match segment.split_once('[') {
+            Some((k, i)) => (k, Some(i.trim_end_matches(']').parse::<usize>().ok()?)),
+            None => (segment, None),
+        };
+        let (Ty::Table(keys), Node::Table(entries)) = (ty, node) else {
+            return None;
+        };
+        node = entries.iter().find(|(k, _)| k == key).map(|(_, v)| v)?;
+        ty = keys.iter().find(|(k, _)| *k == key).map(|(_, t)| *t)?;
+        if let Some(i) = index {
+            let (Ty::Tables(keys), Node::Array(items)) = (ty, node) else {
+                return None;
+            };
+            node = items.get(i)?;
+            ty = Ty::Table(keys);
+        }
+    }
+    matches!(node, Node::Null).then(|| ScenarioErrorKind::WrongType {
+        path: path.to_owned(),
+        expected: expected(ty, format),
+        found: found(node, format),
+    })
+}
+
 fn join(path: &str, key: &str) -> String {
     if path.is_empty() {
         key.to_owned()
