@@ -79,12 +79,19 @@ Scenario file (TOML; JSON with the same keys when the name ends in .json):
   [goal]
   position = [0.0, 12.0]             # Nm
   radius = 0.2                       # optional, Nm: reached within this distance
+                                     # (d1). The start must be at least safety_distance
+                                     # from every obstacle; the goal must not be inside
+                                     # one, and some point within d1 of it must be at
+                                     # least safety_distance + 1e-9 Nm from every one (for
+                                     # a single obstacle: goal clearance > safety - d1)
   [planner]                          # optional; these are the defaults
   attraction = 1.0                   # kp
   repulsion = 0.3                    # ko
   detection_range = 1.5              # Nm, must exceed safety_distance
   safety_distance = 1.0              # Nm, no route comes closer to an obstacle
-  time_step = 30.0                   # s
+  time_step = 30.0                   # s; the step speed × time_step must be at least
+                                     # 1e-9 × the largest |coordinate| of the ship, goal
+                                     # and obstacles (at least 1 Nm), at most 2e6 Nm
   max_steps = 20000
   escape = \"guide\"                   # guide, wall-follow, random, none
   follow_guide = false               # follow the shortest safe path from the start
@@ -97,7 +104,8 @@ Scenario file (TOML; JSON with the same keys when the name ends in .json):
   radius = 0.3                       # Nm
   [[obstacles]]
   kind = \"polygon\"
-  vertices = [[1.0, 1.0], [2.0, 1.0], [2.0, 2.0]]   # Nm, open or closed ring
+  vertices = [[1.0, 1.0], [2.0, 1.0], [2.0, 2.0]]   # Nm, open or closed ring; repeated
+                                     # vertices are dropped, 3 distinct ones needed
   [[vessels]]                        # parsed and validated, not yet avoided
   position = [0.0, 20.0]
   course = 180.0

@@ -617,6 +617,44 @@ fn a_time_step_that_is_not_positive() {
 }
 
 #[test]
+fn a_time_step_too_small_or_too_large_for_the_coordinates() {
+    expect_invalid(
+        "x.toml",
+        good_with("time_step = 30", "time_step = 1e-20").as_bytes(),
+        &[
+            "planner.time_step = 1e-20: gives a step of 2.78e-23 Nm at 10 kn; the step must be at \
+           least 1.2e-8 Nm at these coordinates (1e-9 × the largest coordinate, at least 1 Nm): \
+           time_step >= 0.00000432 s",
+        ],
+    );
+    expect_invalid(
+        "y.json",
+        GOOD_JSON
+            .replace(
+                r#""detection_range": 1.5"#,
+                r#""detection_range": 1.5, "time_step": 1e300"#,
+            )
+            .as_bytes(),
+        &[
+            "planner.time_step = 1e300: gives a step of 2.78e297 Nm at 10 kn; the step must be at \
+           most 2e6 Nm (the width of the plane): time_step <= 720000000 s",
+        ],
+    );
+    // The bound it prints is enough.
+    let dir = tempfile::tempdir().unwrap();
+    write(
+        dir.path(),
+        "z.toml",
+        good_with("time_step = 30", "time_step = 0.00000432\nmax_steps = 3"),
+    );
+    let r = run_in(dir.path(), &["plan", "z.toml", "--output", "report.json"]);
+    assert_eq!(r.code, 1, "{}", r.stderr);
+    let report = read_json(&dir.path().join("report.json"));
+    assert_eq!(report["status"], "step_limit", "{report}");
+    assert_eq!(report["steps"], 3, "{report}");
+}
+
+#[test]
 fn a_negative_radius() {
     expect_invalid(
         "x.toml",
@@ -679,6 +717,52 @@ fn a_self_intersecting_polygon() {
     );
 }
 
+/// Distance from `(x, y)` to the rectangle `[x0, x1] × [y0, y1]` (0 inside).
+fn rectangle_distance((x, y): (f64, f64), [x0, y0, x1, y1]: [f64; 4]) -> f64 {
+    let dx = (x0 - x).max(x - x1).max(0.0);
+    let dy = (y0 - y).max(y - y1).max(0.0);
+    dx.hypot(dy)
+}
+
+#[test]
+fn a_rectangle_with_a_repeated_vertex_is_planned_around() {
+    // Across the straight track, written with a repeated vertex, closed, as charts do.
+    for (i, vertices) in [
+        "[[-1, 5], [1, 5], [1, 5], [1, 7], [-1, 7]]",
+        "[[-1, 5], [1, 5], [1, 7], [1, 7], [-1, 7], [-1, 5]]",
+    ]
+    .into_iter()
+    .enumerate()
+    {
+        let dir = tempfile::tempdir().unwrap();
+        let text = good_with(
+            "vertices = [[-6, 4], [-4, 4], [-4, 8], [-6, 8]]",
+            &format!("vertices = {vertices}"),
+        );
+        let name = format!("rect{i}.toml");
+        write(dir.path(), &name, text);
+        let r = run_in(dir.path(), &["plan", &name, "--output", "report.json"]);
+        assert!(r.code == 0 || r.code == 1, "exit {}: {}", r.code, r.stderr);
+        let report = read_json(&dir.path().join("report.json"));
+        assert_eq!(report["status"], "reached", "{vertices}: {report}");
+        let points = report["points"].as_array().unwrap();
+        let nearest = points
+            .iter()
+            .map(|p| rectangle_distance((num(&p["x"]), num(&p["y"])), [-1.0, 5.0, 1.0, 7.0]))
+            .fold(f64::INFINITY, f64::min);
+        assert!(
+            nearest >= 1.0,
+            "{vertices}: a point {nearest} Nm from the rectangle"
+        );
+        assert!(
+            nearest < 1.5,
+            "{vertices}: the route never came near it ({nearest} Nm)"
+        );
+        assert!(num(&report["min_clearance_nm"]) >= 1.0, "{report}");
+        assert_eq!(report["min_clearance_obstacle"], 1, "{report}");
+    }
+}
+
 #[test]
 fn a_start_inside_an_obstacle() {
     expect_invalid(
@@ -694,8 +778,65 @@ fn a_goal_within_the_safety_distance_of_an_obstacle() {
         "x.toml",
         good_with("center = [3.0, 6.0]", "center = [1.0, 12.0]").as_bytes(),
         &[
-            "goal.position = [0, 12]: is 0.500 Nm from obstacles[0], closer than the safety distance (1 Nm)",
+            "goal.position = [0, 12]: is 0.500 Nm from obstacles[0], so no point within \
+             goal.radius (0.2 Nm) of it keeps the safety distance (1 Nm)",
         ],
+    );
+    // A start 1e-9 Nm inside the safety distance prints the digits that show it.
+    expect_invalid(
+        "y.toml",
+        good_with(
+            "center = [3.0, 6.0]\nradius = 0.5",
+            "center = [0.0, 2.0]\nradius = 1.000000001",
+        )
+        .as_bytes(),
+        &[
+            "ship.position = [0, 0]: is 0.999999999 Nm from obstacles[0], closer than the safety distance (1 Nm)",
+        ],
+    );
+    // Two obstacles that each leave a safe part of the goal's disk, but not both at once.
+    expect_invalid(
+        "z.toml",
+        good_with(
+            "center = [3.0, 6.0]\nradius = 0.5",
+            "center = [-1.35, 12.0]\nradius = 0.5\n[[obstacles]]\nkind = \"circle\"\ncenter = [1.35, 12.0]\nradius = 0.5",
+        )
+        .as_bytes(),
+        &["goal.position = [0, 12]: no point within goal.radius (0.2 Nm) of it keeps the safety \
+           distance (1 Nm) from obstacles[0] and obstacles[1] at once"],
+    );
+}
+
+#[test]
+fn a_goal_with_a_safe_part_of_its_disk_is_planned() {
+    // The goal is 0.85 Nm from the circle: the part of its disk south of 11.85 is safe.
+    let dir = tempfile::tempdir().unwrap();
+    write(
+        dir.path(),
+        "x.toml",
+        good_with("center = [3.0, 6.0]", "center = [0.0, 13.35]"),
+    );
+    let r = run_in(dir.path(), &["plan", "x.toml", "--output", "report.json"]);
+    assert!(r.code == 0 || r.code == 1, "exit {}: {}", r.code, r.stderr);
+    let report = read_json(&dir.path().join("report.json"));
+    assert!(num(&report["min_clearance_nm"]) >= 1.0, "{report}");
+}
+
+#[test]
+fn json_null_for_a_required_key() {
+    expect_invalid(
+        "x.json",
+        GOOD_JSON
+            .replace(r#""speed": 10"#, r#""speed": null"#)
+            .as_bytes(),
+        &["ship.speed: expected a number, found null"],
+    );
+    expect_invalid(
+        "y.json",
+        GOOD_JSON
+            .replace(r#""radius": 0.5"#, r#""radius": null"#)
+            .as_bytes(),
+        &["obstacles[0].radius: expected a number, found null"],
     );
 }
 

@@ -150,6 +150,85 @@ fn json_reads_the_same_scenario() {
 }
 
 #[test]
+fn null_for_a_required_key_is_found_null_not_missing() {
+    let ship = r#""ship": {"position": [0, 0], "course": 0, "speed": 10}"#;
+    let goal = r#""goal": {"position": [0, 12]}"#;
+    for (text, message) in [
+        (
+            r#"{"ship": {"position": [0, 0], "course": 0, "speed": null}, GOAL}"#.to_owned(),
+            "ship.speed: expected a number, found null",
+        ),
+        (
+            r#"{"ship": {"position": [0, 0], "course": null, "speed": 10}, GOAL}"#.to_owned(),
+            "ship.course: expected a number, found null",
+        ),
+        (
+            r#"{"ship": {"position": null, "course": 0, "speed": 10}, GOAL}"#.to_owned(),
+            "ship.position: expected [x, y] (an array of 2 numbers), found null",
+        ),
+        (
+            r#"{SHIP, "goal": {"position": null}}"#.to_owned(),
+            "goal.position: expected [x, y] (an array of 2 numbers), found null",
+        ),
+        (
+            r#"{"ship": null, GOAL}"#.to_owned(),
+            "ship: expected an object, found null",
+        ),
+        (r#"{SHIP, "goal": null}"#.to_owned(), "goal: expected an object, found null"),
+        (
+            r#"{SHIP, GOAL, "obstacles": [{"kind": "circle", "center": [5, 5], "radius": 1}, {"kind": null}]}"#.to_owned(),
+            "obstacles[1].kind: expected a string, found null",
+        ),
+        (
+            r#"{SHIP, GOAL, "obstacles": [{"kind": "circle", "center": null, "radius": 1}]}"#.to_owned(),
+            "obstacles[0].center: expected [x, y] (an array of 2 numbers), found null",
+        ),
+        (
+            r#"{SHIP, GOAL, "obstacles": [{"kind": "circle", "center": [5, 5], "radius": null}]}"#.to_owned(),
+            "obstacles[0].radius: expected a number, found null",
+        ),
+        (
+            r#"{SHIP, GOAL, "obstacles": [{"kind": "polygon", "vertices": null}]}"#.to_owned(),
+            "obstacles[0].vertices: expected an array of [x, y] points, found null",
+        ),
+        (
+            r#"{SHIP, GOAL, "vessels": [{"position": null, "course": 0, "speed": 1}]}"#.to_owned(),
+            "vessels[0].position: expected [x, y] (an array of 2 numbers), found null",
+        ),
+        (
+            r#"{SHIP, GOAL, "vessels": [{"position": [1, 1], "course": null, "speed": 1}]}"#.to_owned(),
+            "vessels[0].course: expected a number, found null",
+        ),
+        (
+            r#"{SHIP, GOAL, "vessels": [{"position": [1, 1], "course": 0, "speed": null}]}"#.to_owned(),
+            "vessels[0].speed: expected a number, found null",
+        ),
+    ] {
+        let text = text.replace("SHIP", ship).replace("GOAL", goal);
+        assert_eq!(json_err(&text), message, "{text}");
+    }
+    // Absent is still missing, and null for an optional key is still absent.
+    assert_eq!(
+        json_err(&format!(
+            r#"{{"ship": {{"position": [0, 0], "course": 0}}, {goal}}}"#
+        )),
+        "ship.speed: required key is missing"
+    );
+    assert_eq!(json_err(&format!("{{{goal}}}")), r#"missing "ship" object"#);
+    let s = parse_scenario(
+        &format!(
+            r#"{{{ship}, "goal": {{"position": [0, 12], "radius": null}},
+                "planner": {{"time_step": null, "escape": null}}, "vessels": [{{"position": [1, 1], "course": 0, "speed": 1, "radius": null}}]}}"#
+        ),
+        Format::Json,
+    )
+    .unwrap();
+    assert_eq!(s.goal.radius_nm, DEFAULT_GOAL_RADIUS_NM);
+    assert_eq!(s.planner, PlannerConfig::default());
+    assert_eq!(s.vessels[0].radius_nm, 0.0);
+}
+
+#[test]
 fn the_schema_and_the_raw_structs_agree() {
     // Every key of the schema is accepted by the typed parse (FULL has them all)...
     for (table, keys) in [
@@ -424,6 +503,47 @@ fn missing_tables_and_keys() {
 }
 
 #[test]
+fn a_repeated_vertex_is_the_same_polygon() {
+    let rectangle = [[6.0, 4.0], [8.0, 4.0], [8.0, 8.0], [6.0, 8.0]].map(|[x, y]| Vec2::new(x, y));
+    for vertices in [
+        "[[6, 4], [8, 4], [8, 4], [8, 8], [6, 8]]",
+        "[[6, 4], [8, 4], [8, 8], [8, 8.000000000001], [6, 8], [6, 4]]",
+        "[[6, 4], [6, 4], [8, 4], [8, 8], [6, 8], [6, 4], [6, 4]]",
+        // Clockwise.
+        "[[6, 4], [6, 8], [6, 8], [8, 8], [8, 4]]",
+    ] {
+        let toml = with(&format!(
+            "[[obstacles]]\nkind = \"polygon\"\nvertices = {vertices}\n"
+        ));
+        let json = format!(
+            r#"{{"ship": {{"position": [0, 0], "course": 0, "speed": 10}}, "goal": {{"position": [0, 12]}},
+                "obstacles": [{{"kind": "polygon", "vertices": {vertices}}}]}}"#
+        );
+        for (text, format) in [(toml, Format::Toml), (json, Format::Json)] {
+            let s = parse_scenario(&text, format).unwrap_or_else(|e| panic!("{vertices}: {e}"));
+            let Obstacle::Polygon(p) = &s.obstacles[0] else {
+                panic!("not a polygon")
+            };
+            assert_eq!(p.vertices().len(), 4, "{vertices}");
+            for v in rectangle {
+                assert!(p.vertices().contains(&v), "{vertices}: {:?}", p.vertices());
+            }
+            assert_eq!(p.area_nm2(), 8.0);
+        }
+    }
+    // A straight edge split in two is accepted and kept.
+    let s = parse_scenario(
+        &with("[[obstacles]]\nkind = \"polygon\"\nvertices = [[6, 4], [7, 4], [8, 4], [8, 8], [6, 8]]\n"),
+        Format::Toml,
+    )
+    .unwrap();
+    let Obstacle::Polygon(p) = &s.obstacles[0] else {
+        panic!("not a polygon")
+    };
+    assert_eq!(p.vertices().len(), 5);
+}
+
+#[test]
 fn positions_need_two_components() {
     assert_eq!(
         toml_err(&replaced("position = [0, 0]", "position = [0, 0, 1]")),
@@ -516,6 +636,20 @@ fn values_the_planner_cannot_use() {
         "planner.time_step = -30: must be greater than 0"
     );
     assert_eq!(
+        toml_err(&with("[planner]\ntime_step = 1e-20\n")),
+        "planner.time_step = 1e-20: gives a step of 2.78e-23 Nm at 10 kn; the step must be at \
+         least 1.2e-8 Nm at these coordinates (1e-9 × the largest coordinate, at least 1 Nm): \
+         time_step >= 0.00000432 s"
+    );
+    assert_eq!(
+        json_err(
+            r#"{"ship": {"position": [0, 0], "course": 0, "speed": 10}, "goal": {"position": [0, 1]},
+                "planner": {"time_step": 1e300}}"#
+        ),
+        "planner.time_step = 1e300: gives a step of 2.78e297 Nm at 10 kn; the step must be at \
+         most 2e6 Nm (the width of the plane): time_step <= 720000000 s"
+    );
+    assert_eq!(
         toml_err(&with("[planner]\nsafety_distance = -1\n")),
         "planner.safety_distance = -1: must not be negative"
     );
@@ -558,13 +692,29 @@ fn values_the_planner_cannot_use() {
         toml_err(&with(
             "[[obstacles]]\nkind = \"polygon\"\nvertices = [[4, 4], [5, 5], [4, 4]]\n"
         )),
-        "obstacles[0].vertices = 2 distinct vertices: a polygon needs at least 3"
+        "obstacles[0].vertices = 3 vertices, 2 distinct: a polygon needs at least 3"
+    );
+    assert_eq!(
+        toml_err(&with(
+            "[[obstacles]]\nkind = \"polygon\"\nvertices = [[4, 4], [5, 5], [5, 5], [5, 5.0000000000005], [4, 4]]\n"
+        )),
+        "obstacles[0].vertices = 5 vertices, 2 distinct: a polygon needs at least 3"
     );
     assert_eq!(
         toml_err(&with(
             "[[obstacles]]\nkind = \"polygon\"\nvertices = [[5, 3], [15, 3], [15, 13], [10, -2], [5, 13]]\n"
         )),
-        "obstacles[0].vertices = 5 vertices: self-intersecting: edge 0 crosses edge 3"
+        "obstacles[0].vertices = 5 vertices: self-intersecting: the edge from vertices[0] to \
+         vertices[1] crosses the edge from vertices[3] to vertices[4]"
+    );
+    // Edges are counted as written, repeats and a closing vertex included, whatever the
+    // winding: written edges 1 ([10, 10] to [12, 12]) and 4 ([12, 10] to [10, 12]) cross.
+    assert_eq!(
+        toml_err(&with(
+            "[[obstacles]]\nkind = \"polygon\"\nvertices = [[10, 10], [10, 10], [12, 12], [12, 12], [12, 10], [10, 12], [10, 10]]\n"
+        )),
+        "obstacles[0].vertices = 7 vertices: self-intersecting: the edge from vertices[1] to \
+         vertices[2] crosses the edge from vertices[4] to vertices[5]"
     );
     assert_eq!(
         toml_err(&with(
@@ -576,7 +726,8 @@ fn values_the_planner_cannot_use() {
         toml_err(&with(
             "[[obstacles]]\nkind = \"circle\"\ncenter = [0.5, 12]\nradius = 0.2\n"
         )),
-        "goal.position = [0, 12]: is 0.300 Nm from obstacles[0], closer than the safety distance (1 Nm)"
+        "goal.position = [0, 12]: is 0.300 Nm from obstacles[0], so no point within goal.radius \
+         (0.2 Nm) of it keeps the safety distance (1 Nm)"
     );
     assert_eq!(
         toml_err(&with(

@@ -6,7 +6,7 @@
 //! seconds, turn rates in degrees per minute.
 
 use crate::geometry::Vec2;
-use crate::obstacle::{Circle, Obstacle};
+use crate::obstacle::{Circle, Nearest, Obstacle};
 
 /// Own ship at the start of the plan.
 #[derive(Clone, Debug, PartialEq)]
@@ -130,7 +130,10 @@ pub struct PlannerConfig {
     pub detection_range_nm: f64,
     /// The safe passing distance no route may come below, Nm (paper: 1.0).
     pub safety_distance_nm: f64,
-    /// dt, the time step, s.
+    /// dt, the time step, s. The step it gives, V·dt, must be at least
+    /// [`MIN_STEP_RELATIVE`] (1e-9) × the scenario's largest coordinate (at least 1 Nm), so
+    /// that it is resolvable in floating point there, and at most [`MAX_STEP_NM`]
+    /// ([`Scenario::validate`] checks both).
     pub time_step_s: f64,
     /// Largest number of steps before the plan ends as `StepLimit`.
     pub max_steps: usize,
@@ -223,6 +226,28 @@ pub fn fmt_num(v: f64) -> String {
     }
 }
 
+/// `v`, which is below `limit`, with enough significant digits (3 to 17) that it does not
+/// print as `limit` does: a clearance 1e-9 Nm short of 1 Nm is not "1.000".
+fn fmt_below(v: f64, limit: f64) -> String {
+    let limit: f64 = limit.to_string().parse().unwrap_or(limit);
+    for digits in 3..=17 {
+        let decimals = if v == 0.0 || !v.is_finite() {
+            digits - 1
+        } else {
+            (digits as i32 - 1 - v.abs().log10().floor() as i32).max(0) as usize
+        };
+        let s = format!("{v:.decimals$}");
+        if s.parse::<f64>().is_ok_and(|x| x != limit) {
+            return s;
+        }
+    }
+    v.to_string()
+}
+
+/// Extra clearance, Nm, beyond the safety distance of a goal's safe point that is not the
+/// goal itself ([`Scenario::goal_safe_point`]): the planner's slack against rounding.
+pub const SAFE_POINT_MARGIN_NM: f64 = 1e-9;
+
 fn fmt_point(p: Vec2) -> String {
     format!("[{}, {}]", fmt_num(p.x), fmt_num(p.y))
 }
@@ -251,6 +276,40 @@ fn finite_point(field: &str, p: Vec2) -> Result<(), ValidationError> {
         ));
     }
     Ok(())
+}
+
+/// Smallest step V·dt accepted, as a fraction of the scenario's scale: the largest
+/// |coordinate| of the ship, the goal and the obstacles (a circle's centre ± its radius),
+/// and at least 1 Nm. A step of 1e-9 of the coordinates is still some four million units
+/// in the last place of an f64 there, so positions advance by the step and not by rounding;
+/// anything smaller cannot be resolved, or plans a metre's route in millions of steps.
+pub const MIN_STEP_RELATIVE: f64 = 1e-9;
+
+/// Largest step V·dt accepted, Nm: twice [`MAX_COORDINATE_NM`], the width of the plane of
+/// accepted coordinates. A longer step leaves it in one step (and an infinite one is not a
+/// step at all).
+pub const MAX_STEP_NM: f64 = 2.0 * MAX_COORDINATE_NM;
+
+/// Relative slack of the step bounds, so that a bound printed with three digits passes.
+const STEP_BOUND_SLACK: f64 = 1e-10;
+
+/// `v` with three significant digits, rounded up when `up` (so that a printed lower bound
+/// is still one), as [`fmt_num`] writes numbers.
+fn fmt3(v: f64, up: bool) -> String {
+    if !v.is_finite() || v == 0.0 {
+        return fmt_num(v);
+    }
+    let short: f64 = format!("{v:.2e}").parse().unwrap_or(v);
+    // Rounding noise (3.6000000000000003e-6) is not worth a digit: the bound it prints
+    // is checked with the same relative slack.
+    let short = if up && short < v * (1.0 - STEP_BOUND_SLACK) {
+        // One unit in the third digit more.
+        let unit = 10f64.powi(v.abs().log10().floor() as i32 - 2);
+        format!("{:.2e}", short + unit).parse().unwrap_or(v)
+    } else {
+        short
+    };
+    fmt_num(short)
 }
 
 fn distance(field: &str, v: f64) -> Result<(), ValidationError> {
@@ -321,8 +380,10 @@ impl Scenario {
     /// # Errors
     /// The first bad value: non-finite numbers, speed or time step not positive, negative
     /// radii or distances, a detection range not greater than the safety distance, a polygon
-    /// with fewer than 3 vertices, zero area or crossing edges, and a start or goal inside an
-    /// obstacle or closer to one than the safety distance.
+    /// with fewer than 3 distinct vertices, zero area or crossing edges, a step V·dt shorter
+    /// than [`MIN_STEP_RELATIVE`] × [`Scenario::coordinate_scale_nm`] or longer than
+    /// [`MAX_STEP_NM`], and a start or goal inside an obstacle or closer to one than the
+    /// safety distance.
     pub fn validate(&self) -> Result<(), ValidationError> {
         let s = &self.ship;
         finite_point("ship.position", s.position)?;
@@ -337,6 +398,7 @@ impl Scenario {
         for (i, o) in self.obstacles.iter().enumerate() {
             validate_obstacle(i, o)?;
         }
+        self.validate_step()?;
         for (i, v) in self.vessels.iter().enumerate() {
             finite_point(&format!("vessels[{i}].position"), v.position)?;
             finite(&format!("vessels[{i}].course"), v.course_deg)?;
@@ -344,29 +406,209 @@ impl Scenario {
             non_negative(&format!("vessels[{i}].radius"), v.radius_nm)?;
         }
         let safety = self.planner.safety_distance_nm;
-        for (field, p) in [
-            ("ship.position", s.position),
-            ("goal.position", self.goal.position),
-        ] {
-            for (i, o) in self.obstacles.iter().enumerate() {
-                let c = o.clearance_nm(p);
-                if c == 0.0 {
-                    return Err(bad(
-                        field,
-                        fmt_point(p),
-                        format!("is inside obstacles[{i}]"),
-                    ));
+        let start = s.position;
+        for (i, o) in self.obstacles.iter().enumerate() {
+            let c = o.clearance_nm(start);
+            if c == 0.0 {
+                return Err(bad(
+                    "ship.position",
+                    fmt_point(start),
+                    format!("is inside obstacles[{i}]"),
+                ));
+            }
+            if c < safety {
+                return Err(bad(
+                    "ship.position",
+                    fmt_point(start),
+                    format!(
+                        "is {} Nm from obstacles[{i}], closer than the safety distance ({safety} Nm)",
+                        fmt_below(c, safety)
+                    ),
+                ));
+            }
+        }
+        self.validate_goal()
+    }
+
+    /// The goal must not be inside an obstacle, and some point within goal.radius (d1) of it
+    /// must keep the safety distance: see [`Scenario::goal_safe_point`].
+    fn validate_goal(&self) -> Result<(), ValidationError> {
+        let (g, d1) = (self.goal.position, self.goal.radius_nm);
+        let safety = self.planner.safety_distance_nm;
+        let mut near = Vec::new();
+        for (i, o) in self.obstacles.iter().enumerate() {
+            let c = o.clearance_nm(g);
+            if c == 0.0 {
+                return Err(bad(
+                    "goal.position",
+                    fmt_point(g),
+                    format!("is inside obstacles[{i}]"),
+                ));
+            }
+            if c + d1 < safety + SAFE_POINT_MARGIN_NM {
+                return Err(bad(
+                    "goal.position",
+                    fmt_point(g),
+                    format!(
+                        "is {} Nm from obstacles[{i}], so no point within goal.radius ({} Nm) of \
+                         it keeps the safety distance ({safety} Nm)",
+                        fmt_below(c, safety - d1),
+                        fmt_num(d1)
+                    ),
+                ));
+            }
+            if c < safety {
+                near.push(i);
+            }
+        }
+        if near.is_empty() || self.goal_safe_point().is_some() {
+            return Ok(());
+        }
+        let names: Vec<String> = near.iter().map(|i| format!("obstacles[{i}]")).collect();
+        Err(bad(
+            "goal.position",
+            fmt_point(g),
+            format!(
+                "no point within goal.radius ({} Nm) of it keeps the safety distance ({safety} \
+                 Nm) from {} at once",
+                fmt_num(d1),
+                names.join(" and ")
+            ),
+        ))
+    }
+
+    /// A point within goal.radius (d1) of the goal that keeps the safety distance from every
+    /// obstacle, the one the plan may end at; `None` when there is none.
+    ///
+    /// The rule: the goal itself when it is at least the safety distance from every
+    /// obstacle. Otherwise a point within d1 of it whose clearance is at least the safety
+    /// distance plus [`SAFE_POINT_MARGIN_NM`] from every obstacle: for one obstacle within
+    /// the safety distance, the nearest such point (it exists exactly when the goal's
+    /// clearance exceeds safety − d1 by the margin); with several, one is searched
+    /// (repeated pushes away from the nearest obstacle, then rings of points around the
+    /// goal), and a point returned is always checked. A goal inside an obstacle has none.
+    pub fn goal_safe_point(&self) -> Option<Vec2> {
+        let (g, d1) = (self.goal.position, self.goal.radius_nm);
+        let safety = self.planner.safety_distance_nm;
+        let target = safety + SAFE_POINT_MARGIN_NM;
+        // Clearance is 1-Lipschitz: only obstacles within target + d1 of the goal matter.
+        let mut near: Vec<&Obstacle> = Vec::new();
+        let mut goal_safe = true;
+        for o in &self.obstacles {
+            let c = o.clearance_nm(g);
+            if c == 0.0 || c + d1 < target {
+                return None;
+            }
+            goal_safe &= c >= safety;
+            if c < target + d1 {
+                near.push(o);
+            }
+        }
+        if goal_safe {
+            return Some(g);
+        }
+        // The obstacle nearest to p and its nearest point.
+        let worst = |p: Vec2| {
+            near.iter()
+                .map(|o| o.nearest(p))
+                .min_by(|a, b| a.clearance_nm.total_cmp(&b.clearance_nm))
+        };
+        let safe =
+            |p: Vec2| p.distance(g) <= d1 && worst(p).is_none_or(|n| n.clearance_nm >= target);
+        let push = |p: Vec2, n: Nearest| {
+            let away = p - n.point;
+            let len = away.norm();
+            (len > 0.0).then(|| n.point + away * (target / len))
+        };
+        let mut best: Option<Vec2> = None;
+        for o in &near {
+            let mut p = g;
+            let mut n = o.nearest(g);
+            for _ in 0..32 {
+                let Some(q) = push(p, n) else { break };
+                p = q;
+                if p.distance(g) > d1 {
+                    break;
                 }
-                if c < safety {
-                    return Err(bad(
-                        field,
-                        fmt_point(p),
-                        format!(
-                            "is {c:.3} Nm from obstacles[{i}], closer than the safety distance ({safety} Nm)"
-                        ),
-                    ));
+                match worst(p) {
+                    Some(w) if w.clearance_nm < target => n = w,
+                    _ => break,
                 }
             }
+            if safe(p) && best.is_none_or(|b| p.distance(g) < b.distance(g)) {
+                best = Some(p);
+            }
+        }
+        if best.is_some() {
+            return best;
+        }
+        const RINGS: usize = 32;
+        const DIRECTIONS: usize = 96;
+        (1..=RINGS)
+            .flat_map(|k| {
+                let r = d1 * k as f64 / RINGS as f64;
+                (0..DIRECTIONS).map(move |m| {
+                    let a = std::f64::consts::TAU * m as f64 / DIRECTIONS as f64;
+                    g + Vec2::new(a.cos(), a.sin()) * r
+                })
+            })
+            .find(|&p| safe(p))
+    }
+}
+
+impl Scenario {
+    /// The scale of the scenario, Nm: the largest |coordinate| of the ship, the goal and the
+    /// obstacles (a circle's centre ± its radius), and at least 1 Nm.
+    pub fn coordinate_scale_nm(&self) -> f64 {
+        let mut scale = 1.0_f64;
+        let mut see = |p: Vec2, r: f64| scale = scale.max(p.x.abs() + r).max(p.y.abs() + r);
+        see(self.ship.position, 0.0);
+        see(self.goal.position, 0.0);
+        for o in &self.obstacles {
+            match o {
+                Obstacle::Circle(c) => see(c.center, c.radius_nm),
+                Obstacle::Polygon(p) => p.vertices().iter().for_each(|&v| see(v, 0.0)),
+            }
+        }
+        scale
+    }
+
+    /// The step V·dt must be at least [`MIN_STEP_RELATIVE`] × [`Self::coordinate_scale_nm`]
+    /// and at most [`MAX_STEP_NM`]; the speed and time step are already known positive.
+    fn validate_step(&self) -> Result<(), ValidationError> {
+        let (speed, dt) = (self.ship.speed_kn, self.planner.time_step_s);
+        let step = crate::units::distance_nm(speed, dt);
+        let min = MIN_STEP_RELATIVE * self.coordinate_scale_nm();
+        let gives = format!(
+            "gives a step of {} Nm at {} kn",
+            fmt3(step, false),
+            fmt_num(speed)
+        );
+        if step.is_finite() && step < min * (1.0 - STEP_BOUND_SLACK) {
+            let min_dt = min * crate::units::SECONDS_PER_HOUR / speed;
+            return Err(bad(
+                "planner.time_step",
+                fmt_num(dt),
+                format!(
+                    "{gives}; the step must be at least {} Nm at these coordinates \
+                     ({MIN_STEP_RELATIVE:e} × the largest coordinate, at least 1 Nm): \
+                     time_step >= {} s",
+                    fmt3(min, true),
+                    fmt3(min_dt, true)
+                ),
+            ));
+        }
+        if step > MAX_STEP_NM {
+            let max_dt = MAX_STEP_NM * crate::units::SECONDS_PER_HOUR / speed;
+            return Err(bad(
+                "planner.time_step",
+                fmt_num(dt),
+                format!(
+                    "{gives}; the step must be at most {MAX_STEP_NM:e} Nm (the width of the \
+                     plane): time_step <= {} s",
+                    fmt3(max_dt, false)
+                ),
+            ));
         }
         Ok(())
     }
@@ -384,26 +626,32 @@ fn validate_obstacle(i: usize, o: &Obstacle) -> Result<(), ValidationError> {
             for q in v {
                 finite_point(&field, *q)?;
             }
+            // The count as written: repeats and a closing vertex are in the file too.
+            let written = p.written_len();
+            let count = format!("{written} vertices");
             if v.len() < 3 {
-                return Err(bad(
-                    field,
-                    format!("{} distinct vertices", v.len()),
-                    "a polygon needs at least 3",
-                ));
+                let value = if written == v.len() {
+                    format!("{written} distinct vertices")
+                } else {
+                    format!("{count}, {} distinct", v.len())
+                };
+                return Err(bad(field, value, "a polygon needs at least 3"));
             }
             if let Some((a, b)) = p.self_intersection() {
+                let (a, b) = (p.written_edge(a), p.written_edge(b));
+                let edge = |j: usize| format!("vertices[{j}] to vertices[{}]", (j + 1) % written);
                 return Err(bad(
                     field,
-                    format!("{} vertices", v.len()),
-                    format!("self-intersecting: edge {a} crosses edge {b}"),
+                    count,
+                    format!(
+                        "self-intersecting: the edge from {} crosses the edge from {}",
+                        edge(a.min(b)),
+                        edge(a.max(b))
+                    ),
                 ));
             }
             if p.area_nm2() <= 0.0 {
-                return Err(bad(
-                    field,
-                    format!("{} vertices", v.len()),
-                    "the polygon has zero area",
-                ));
+                return Err(bad(field, count, "the polygon has zero area"));
             }
             Ok(())
         }
@@ -464,6 +712,162 @@ mod tests {
             Vec2::new(1.0, 0.0),
         ])));
         assert_eq!(s.validate().unwrap_err().field, "obstacles[1].vertices");
+    }
+
+    #[test]
+    fn a_step_too_short_for_the_coordinates_is_refused() {
+        let mut s = scenario();
+        s.planner.time_step_s = 1e-20;
+        let e = s.validate().unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "planner.time_step = 1e-20: gives a step of 2.78e-23 Nm at 10 kn; the step must be \
+             at least 1e-8 Nm at these coordinates (1e-9 × the largest coordinate, at least \
+             1 Nm): time_step >= 0.0000036 s"
+        );
+        s.planner.time_step_s = 3.6e-6;
+        assert_eq!(s.validate(), Ok(()));
+        // The bound follows the coordinates: at 12 kn the step is dt / 300 Nm; 1e-9 × 10 Nm
+        // (the goal) here, so dt >= 3e-6 s; with the goal at 1000 Nm, dt >= 3e-4 s.
+        let mut s = scenario();
+        s.ship.speed_kn = 12.0;
+        s.planner.time_step_s = 3e-6;
+        assert_eq!(s.validate(), Ok(()));
+        s.planner.time_step_s = 2.99e-6;
+        assert_eq!(s.validate().unwrap_err().field, "planner.time_step");
+        s.planner.time_step_s = 3e-6;
+        s.goal.position = Vec2::new(0.0, 1e3);
+        assert_eq!(
+            s.validate().unwrap_err().problem,
+            "gives a step of 1e-8 Nm at 12 kn; the step must be at least 0.000001 Nm at these \
+             coordinates (1e-9 × the largest coordinate, at least 1 Nm): time_step >= 0.0003 s"
+        );
+        s.planner.time_step_s = 3e-4;
+        assert_eq!(s.validate(), Ok(()));
+        s.planner.time_step_s = 2.99e-4;
+        assert_eq!(s.validate().unwrap_err().field, "planner.time_step");
+        // A circle's extent counts.
+        let mut s = scenario();
+        s.obstacles = vec![Obstacle::Circle(Circle {
+            center: Vec2::new(-3e4, 0.0),
+            radius_nm: 2e4,
+        })];
+        assert_eq!(s.coordinate_scale_nm(), 5e4);
+        // A printed bound that is rounded up is still a bound.
+        s.ship.speed_kn = 7.0;
+        s.planner.time_step_s = 1e-9;
+        let e = s.validate().unwrap_err();
+        let min_dt: f64 = e
+            .problem
+            .rsplit(">= ")
+            .next()
+            .unwrap()
+            .trim_end_matches(" s")
+            .parse()
+            .unwrap();
+        assert!(min_dt > 5e4 * 1e-9 * 3600.0 / 7.0, "{e}");
+        s.planner.time_step_s = min_dt;
+        assert_eq!(s.validate(), Ok(()));
+    }
+
+    #[test]
+    fn a_step_beyond_the_plane_is_refused() {
+        let mut s = scenario();
+        s.planner.time_step_s = 1e300;
+        assert!(
+            s.validate()
+                .unwrap_err()
+                .to_string()
+                .starts_with("planner.time_step = 1e300: gives a step of 2.78e297 Nm at 10 kn; ")
+        );
+        s.planner.time_step_s = 1e308;
+        assert_eq!(
+            s.validate().unwrap_err().to_string(),
+            "planner.time_step = 1e308: gives a step of inf Nm at 10 kn; the step must be at \
+             most 2e6 Nm (the width of the plane): time_step <= 720000000 s"
+        );
+        s.planner.time_step_s = 7.2e8;
+        assert_eq!(s.validate(), Ok(()));
+        s.planner.time_step_s = 7.21e8;
+        assert_eq!(s.validate().unwrap_err().field, "planner.time_step");
+    }
+
+    fn circle(x: f64, y: f64, r: f64) -> Obstacle {
+        Obstacle::Circle(Circle {
+            center: Vec2::new(x, y),
+            radius_nm: r,
+        })
+    }
+
+    #[test]
+    fn a_clearance_just_short_of_the_safety_distance_prints_the_difference() {
+        let mut s = scenario();
+        s.obstacles = vec![circle(0.0, 2.0, 1.0 + 1e-9)];
+        assert_eq!(
+            s.validate().unwrap_err().to_string(),
+            "ship.position = [0, 0]: is 0.999999999 Nm from obstacles[0], closer than the \
+             safety distance (1 Nm)"
+        );
+        // Far enough off, three digits.
+        s.obstacles = vec![circle(0.0, 1.2, 0.5)];
+        assert_eq!(
+            s.validate().unwrap_err().problem,
+            "is 0.700 Nm from obstacles[0], closer than the safety distance (1 Nm)"
+        );
+        // The goal's bound is the safety distance less its radius, 0.8 Nm here.
+        let mut s = scenario();
+        s.obstacles = vec![circle(0.0, 11.3 - 1e-9, 0.5)];
+        assert_eq!(
+            s.validate().unwrap_err().to_string(),
+            "goal.position = [0, 10]: is 0.799999999 Nm from obstacles[0], so no point within \
+             goal.radius (0.2 Nm) of it keeps the safety distance (1 Nm)"
+        );
+        assert_eq!(s.goal_safe_point(), None);
+    }
+
+    #[test]
+    fn a_goal_with_a_safe_part_of_its_disk_is_accepted() {
+        let mut s = scenario();
+        // 0.85 Nm north of the goal: the safe point is 0.15 Nm (and the margin) south of it.
+        s.obstacles = vec![circle(0.0, 11.35, 0.5)];
+        assert_eq!(s.validate(), Ok(()));
+        let p = s.goal_safe_point().unwrap();
+        let expected = 11.35 - 0.5 - 1.0 - SAFE_POINT_MARGIN_NM;
+        assert!(p.x.abs() < 1e-15 && (p.y - expected).abs() < 1e-12, "{p:?}");
+        assert!(s.obstacles[0].clearance_nm(p) >= 1.0 + 0.5 * SAFE_POINT_MARGIN_NM);
+        // Safe already: the goal itself.
+        s.obstacles = vec![circle(0.0, 11.5, 0.5)];
+        assert_eq!(s.goal_safe_point(), Some(s.goal.position));
+        // A goal inside an obstacle is refused even when its disk reaches a safe part.
+        s.goal.radius_nm = 3.0;
+        s.obstacles = vec![circle(0.0, 10.0, 0.1)];
+        assert_eq!(
+            s.validate().unwrap_err().to_string(),
+            "goal.position = [0, 10]: is inside obstacles[0]"
+        );
+        assert_eq!(s.goal_safe_point(), None);
+    }
+
+    #[test]
+    fn two_obstacles_near_the_goal() {
+        let mut s = scenario();
+        // North and east of the goal: the safe part is to the south-west, found by pushes.
+        s.obstacles = vec![circle(0.0, 11.35, 0.5), circle(1.4, 10.0, 0.5)];
+        assert_eq!(s.validate(), Ok(()));
+        let p = s.goal_safe_point().unwrap();
+        assert!(p.distance(s.goal.position) <= 0.2, "{p:?}");
+        for o in &s.obstacles {
+            assert!(o.clearance_nm(p) >= 1.0, "{p:?}");
+        }
+        assert!(p.x < 0.0 && p.y < 10.0, "{p:?}");
+        // Each alone leaves a safe part, both at once leave none: west and east.
+        s.obstacles = vec![circle(-1.35, 10.0, 0.5), circle(1.35, 10.0, 0.5)];
+        assert_eq!(s.goal_safe_point(), None);
+        assert_eq!(
+            s.validate().unwrap_err().to_string(),
+            "goal.position = [0, 10]: no point within goal.radius (0.2 Nm) of it keeps the \
+             safety distance (1 Nm) from obstacles[0] and obstacles[1] at once"
+        );
     }
 
     #[test]
