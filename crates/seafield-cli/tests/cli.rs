@@ -817,9 +817,16 @@ fn a_goal_with_a_safe_part_of_its_disk_is_planned() {
         good_with("center = [3.0, 6.0]", "center = [0.0, 13.35]"),
     );
     let r = run_in(dir.path(), &["plan", "x.toml", "--output", "report.json"]);
-    assert!(r.code == 0 || r.code == 1, "exit {}: {}", r.code, r.stderr);
+    assert_eq!(r.code, 0, "{}", r.stderr);
     let report = read_json(&dir.path().join("report.json"));
+    assert_eq!(report["status"], "reached", "{report}");
     assert!(num(&report["min_clearance_nm"]) >= 1.0, "{report}");
+    // It arrives within d1 of the goal, on the safe part of the disk.
+    let points = report["points"].as_array().unwrap();
+    let last = points.last().unwrap();
+    let (x, y) = (num(&last["x"]), num(&last["y"]));
+    assert!(x.hypot(y - 12.0) <= 0.2 + 1e-12, "{last}");
+    assert!(y <= 11.85 + 1e-9, "{last}");
 }
 
 #[test]

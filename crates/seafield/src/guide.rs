@@ -23,7 +23,7 @@
 //!    polygons: 24 to 128 sides by size, so that a vertex lies at most about 1 % of the
 //!    clearance outside the inflated circle. Polygon obstacles get circumscribed arcs at
 //!    their convex vertices (concave vertices are not corners of the inflated outline).
-//!    Both use a small margin (`c·1.001 + 1e-6` Nm), so the graph's outline lies outside
+//!    Both use a small margin (`c·1.001` plus 1e-12 of the largest coordinate), so the graph's outline lies outside
 //!    the true inflated obstacles. The nodes are the outline's convex vertices, plus start
 //!    and goal. A vertex that lies within the clearance of another obstacle is swallowed:
 //!    it is not a node (checked lazily, once, through an R-tree).
@@ -788,7 +788,7 @@ struct Level {
 impl Level {
     fn build(guide: &Guide, level: usize) -> Level {
         let c = guide.check;
-        let margin = (c * 1e-3 + 1e-6) / 10f64.powi(level as i32);
+        let margin = (c * 1e-3 + 1e-12 * guide.scale) / 10f64.powi(level as i32);
         let inflate = c + margin;
         let refine = 4usize.pow(level as u32);
         let mut groups = Vec::new();

@@ -100,6 +100,10 @@ pub struct Planner<'a> {
     /// scenario's scale ([`CLEARANCE_SLACK`] of the safety distance or the step, whichever
     /// is larger) plus a few rounding units of its coordinates.
     slack_nm: f64,
+    /// Where the ship steers to: the goal, or the nearest point within its radius that
+    /// keeps the safety distance when the goal itself does not
+    /// ([`Scenario::goal_safe_point`]). Arrival is still within d1 of the goal.
+    target: Vec2,
 }
 
 impl<'a> Planner<'a> {
@@ -159,6 +163,7 @@ impl<'a> Planner<'a> {
             guide: std::sync::OnceLock::new(),
             local_radius_nm: (6.0 * cfg.detection_range_nm + 4.0 * orbit_radius_nm).max(12.0),
             slack_nm,
+            target: scenario.goal_safe_point().unwrap_or(scenario.goal.position),
         })
     }
 
@@ -193,7 +198,7 @@ impl<'a> Planner<'a> {
             clearances.push(s + self.orbit_radius_nm);
         }
         clearances.push(s);
-        clearances.push((s * (1.0 - GUIDE_SLACK) - 1e-6).max(0.0));
+        clearances.push((s * (1.0 - GUIDE_SLACK)).max(0.0));
         Guides {
             safety_nm: s,
             obstacles: obstacles.to_vec(),
@@ -216,7 +221,7 @@ impl<'a> Planner<'a> {
     pub fn shortest_safe_path(&self) -> GuidePath {
         let s = self.scenario;
         self.guide()
-            .path_within(s.ship.position, s.goal.position, Prefer::Narrow)
+            .path_within(s.ship.position, self.target, Prefer::Narrow)
             .0
     }
 
@@ -447,7 +452,7 @@ impl<'p, 'a> Steps<'p, 'a> {
             escapes: Vec::new(),
             guide: None,
             nearby: Nearby::default(),
-            best_goal_nm: s.ship.position.distance(s.goal.position),
+            best_goal_nm: s.ship.position.distance(planner.target),
             since_progress: 0,
             rng: s.planner.seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1,
             scratch: Vec::new(),
@@ -462,7 +467,7 @@ impl<'p, 'a> Steps<'p, 'a> {
         if s.planner.follow_guide && steps.reference() {
             // Follow the widest guide the ship has room for (the reference keeps the
             // safety distance only).
-            if let GuidePath::Path(path) = planner.guide().path(s.ship.position, s.goal.position) {
+            if let GuidePath::Path(path) = planner.guide().path(s.ship.position, planner.target) {
                 steps.mode = planner.guide_mode(path, None);
             }
         }
@@ -661,7 +666,7 @@ impl<'p, 'a> Steps<'p, 'a> {
 
     /// The course the current mode asks for.
     fn desired_course(&mut self) -> f64 {
-        let goal = self.planner.scenario.goal.position;
+        let goal = self.planner.target;
         self.path_hint = None;
         if let Mode::Guide {
             path,
@@ -752,7 +757,7 @@ impl<'p, 'a> Steps<'p, 'a> {
         if matches!(self.mode, Mode::Wall { .. } | Mode::Random { .. }) {
             return false;
         }
-        let goal = self.planner.scenario.goal.position;
+        let goal = self.planner.target;
         let d = self.position.distance(goal);
         let progress = match &self.mode {
             Mode::Guide {
@@ -816,7 +821,7 @@ impl<'p, 'a> Steps<'p, 'a> {
     fn escape(&mut self) -> bool {
         let pl = self.planner;
         let cfg = &pl.scenario.planner;
-        let goal = pl.scenario.goal.position;
+        let goal = pl.target;
         let stall = self.position;
         let r = pl.local_radius_nm;
         let following = match &self.mode {
@@ -944,7 +949,7 @@ impl<'p, 'a> Steps<'p, 'a> {
 
     /// Leaves a wall-follow or random escape when its end condition holds.
     fn end_escape_if_done(&mut self) {
-        let goal = self.planner.scenario.goal.position;
+        let goal = self.planner.target;
         let done = match &mut self.mode {
             Mode::Guide {
                 leave: Some((c, r)),
@@ -1016,11 +1021,12 @@ impl<'p, 'a> Steps<'p, 'a> {
         }
         let pl = self.planner;
         let s = pl.scenario;
-        let goal = s.goal.position;
-        if self.position.distance(goal) <= s.goal.radius_nm {
+        if self.position.distance(s.goal.position) <= s.goal.radius_nm || self.position == pl.target
+        {
             self.outcome = Some(Outcome::Reached);
             return;
         }
+        let goal = pl.target;
         if self.step >= s.planner.max_steps {
             self.outcome = Some(Outcome::StepLimit);
             return;
@@ -1129,11 +1135,11 @@ impl<'p, 'a> Steps<'p, 'a> {
         let goal = &pl.scenario.goal;
         let path = match pl
             .local_guide(self.position)
-            .path_within(self.position, goal.position, Prefer::Narrow)
+            .path_within(self.position, pl.target, Prefer::Narrow)
             .0
         {
             GuidePath::Path(p) => p,
-            GuidePath::Unreachable { .. } => vec![self.position, goal.position],
+            GuidePath::Unreachable { .. } => vec![self.position, pl.target],
         };
         let target = maneuver::Target {
             path: &path,
