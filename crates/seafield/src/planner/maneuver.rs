@@ -212,7 +212,7 @@ fn replay(nodes: &[Node], last: usize, step_nm: f64) -> Vec<(f64, Vec2)> {
         let n = nodes[i];
         for _ in 0..n.held {
             c = normalize_course_deg(c + n.turn_deg);
-            p = p + course_to_unit(c) * step_nm;
+            p += course_to_unit(c) * step_nm;
             out.push((c, p));
         }
     }

@@ -156,13 +156,13 @@ pub(super) fn through_gaps(
                     continue;
                 }
                 // Rejoin the path at the first vertex after the gap that the exit sees.
-                for j in i + 1..path.len().min(i + 4) {
-                    if clear(exit, path[j]) {
+                for (j, &rejoin) in path.iter().enumerate().take(i + 4).skip(i + 1) {
+                    if clear(exit, rejoin) {
                         mid_lines.push(out.len());
                         out.extend([entry, exit]);
                         next = j;
-                        if j > i + 1 || path[j] != exit {
-                            out.push(path[j]);
+                        if j > i + 1 || rejoin != exit {
+                            out.push(rejoin);
                         }
                         break 'sizes;
                     }
