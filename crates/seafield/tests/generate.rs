@@ -1,13 +1,16 @@
 //! Generated scenarios: valid, repeatable, and with the feasibility the grid proves; the
 //! grid itself on hand-built passages just wider and just narrower than twice the safety
-//! distance.
+//! distance; the witnessed categories' routes, re-checked by brute force with `geo`.
 
 use seafield::generate::{
-    Category, ENDPOINT_MARGIN_NM, Feasibility, feasibility_by_grid, generate, generate_mixed,
-    generation_cell_nm,
+    Category, ENDPOINT_MARGIN_NM, Feasibility, Generated, check_witness, feasibility_by_grid,
+    generate, generate_mixed, generation_cell_nm,
 };
-use seafield::units::{turn_deg, unit_to_course_deg};
+use seafield::units::{distance_nm, turn_deg, unit_to_course_deg};
 use seafield::{Circle, Goal, Obstacle, PlannerConfig, Polygon, Scenario, Ship, Vec2};
+
+mod common;
+use common::geo_clearance;
 
 const SEEDS: u64 = 30;
 
@@ -20,7 +23,7 @@ fn opposite(f: Feasibility) -> Feasibility {
 
 #[test]
 fn every_category_validates_repeats_and_is_proven() {
-    for category in Category::ALL {
+    for category in Category::GRID_PROVEN {
         for seed in 0..SEEDS {
             let g = generate(category, seed);
             let s = &g.scenario;
@@ -78,7 +81,7 @@ fn every_category_validates_repeats_and_is_proven() {
 fn a_finer_grid_never_contradicts() {
     let mut decided = 0;
     let mut total = 0;
-    for category in Category::ALL {
+    for category in Category::GRID_PROVEN {
         for seed in 0..SEEDS {
             let g = generate(category, seed);
             let fine = feasibility_by_grid(&g.scenario, 0.05);
@@ -108,13 +111,13 @@ fn enclosed_goals_are_infeasible() {
 
 #[test]
 fn mixed_sequences_cycle_the_categories_and_repeat() {
-    for index in 0..10 {
+    for index in 0..20 {
         let g = generate_mixed(index, 7);
-        assert_eq!(g.category, Category::ALL[(index % 5) as usize]);
+        assert_eq!(g.category, Category::ALL[(index % 10) as usize]);
         assert_eq!(generate(g.category, g.seed), g);
         assert_eq!(generate_mixed(index, 7), g);
     }
-    assert_ne!(generate_mixed(0, 7).seed, generate_mixed(5, 7).seed);
+    assert_ne!(generate_mixed(0, 7).seed, generate_mixed(10, 7).seed);
     assert_ne!(generate_mixed(0, 7).seed, generate_mixed(0, 8).seed);
 }
 
@@ -327,4 +330,277 @@ fn an_endpoint_inside_the_safety_distance_is_infeasible() {
     );
     assert_eq!(feasibility_by_grid(&s, 0.1), Some(Feasibility::Infeasible));
     assert_eq!(feasibility_by_grid(&s, -1.0), None);
+}
+
+// ---------------------------------------------------------------------------------------
+// Witnessed categories.
+
+const WITNESS_SEEDS: u64 = 20;
+
+/// The step, the largest turn per step (if limited) and the tightest turn's radius.
+fn ship_limits(s: &Scenario) -> (f64, Option<f64>, Option<f64>) {
+    let step = distance_nm(s.ship.speed_kn, s.planner.time_step_s);
+    let turn = s
+        .ship
+        .max_turn_rate_deg_per_min
+        .map(|r| r * s.planner.time_step_s / 60.0);
+    let radius = turn.map(|t| step / (2.0 * (t.to_radians() / 2.0).sin()));
+    (step, turn, radius)
+}
+
+/// Smallest clearance of every segment of `route`, by `geo`, over every obstacle that a
+/// bounding-box test does not rule out.
+fn brute_route_clearance(s: &Scenario, route: &[Vec2]) -> f64 {
+    let reach = s.planner.safety_distance_nm * 2.0;
+    let mut best = f64::INFINITY;
+    for w in route.windows(2) {
+        let lo = Vec2::new(w[0].x.min(w[1].x) - reach, w[0].y.min(w[1].y) - reach);
+        let hi = Vec2::new(w[0].x.max(w[1].x) + reach, w[0].y.max(w[1].y) + reach);
+        for o in &s.obstacles {
+            let (ol, oh) = o.bounds();
+            if ol.x > hi.x || ol.y > hi.y || oh.x < lo.x || oh.y < lo.y {
+                continue;
+            }
+            best = best.min(geo_clearance(o, w[0], w[1]));
+        }
+    }
+    best
+}
+
+fn witnessed(category: Category) -> Vec<Generated> {
+    (0..WITNESS_SEEDS)
+        .map(|seed| generate(category, seed))
+        .collect()
+}
+
+/// Every witnessed scenario validates, repeats, and its witness passes the proof and an
+/// independent brute-force re-check: steps of V·dt, turns within the limit from the
+/// initial course, every segment at least the safety distance from every obstacle.
+#[test]
+fn witnessed_scenarios_validate_repeat_and_their_witness_holds() {
+    for category in Category::WITNESSED {
+        for g in witnessed(category) {
+            let s = &g.scenario;
+            let what = format!("{category} #{}", g.seed);
+            assert_eq!(g.feasibility, Feasibility::Feasible, "{what}");
+            assert_eq!(s.validate(), Ok(()), "{what}");
+            assert_eq!(s.name.as_deref(), Some(what.as_str()));
+            assert!(s.vessels.is_empty());
+            assert_eq!(generate(category, g.seed), g, "{what} is not repeatable");
+            let route = g.witness.as_deref().expect("a witness");
+            assert_eq!(check_witness(s, route), Ok(()), "{what}");
+
+            let (step, turn, _) = ship_limits(s);
+            assert_eq!(route[0], s.ship.position, "{what}");
+            assert!(
+                route.last().unwrap().distance(s.goal.position) <= s.goal.radius_nm,
+                "{what}"
+            );
+            let mut course = s.ship.course_deg;
+            for w in route.windows(2) {
+                let d = w[1] - w[0];
+                assert!((d.norm() - step).abs() <= 1e-9 * step, "{what}");
+                let c = unit_to_course_deg(d);
+                if let Some(t) = turn {
+                    assert!(turn_deg(course, c).abs() <= t, "{what}: {course} to {c}");
+                }
+                course = c;
+            }
+            let safety = s.planner.safety_distance_nm;
+            let clear = brute_route_clearance(s, route);
+            // geo's own rounding may put a start exactly on the boundary an ulp below.
+            assert!(
+                clear >= safety * (1.0 - 1e-12),
+                "{what}: {clear} < {safety}"
+            );
+        }
+    }
+}
+
+/// The proof is not a formality: a witness moved, stretched or turned too sharply fails.
+#[test]
+fn a_broken_witness_fails_the_proof() {
+    let g = generate(Category::BendChannel, 3);
+    let route = g.witness.clone().unwrap();
+    let s = &g.scenario;
+    assert_eq!(check_witness(s, &route), Ok(()));
+    let mut moved = route.clone();
+    moved[0].x += 1e-9;
+    assert!(check_witness(s, &moved).is_err());
+    let mut tight = s.clone();
+    tight.ship.max_turn_rate_deg_per_min = Some(s.ship.max_turn_rate_deg_per_min.unwrap() / 10.0);
+    assert!(check_witness(&tight, &route).is_err());
+    let mut far = s.clone();
+    far.ship.speed_kn *= 1.01;
+    assert!(check_witness(&far, &route).is_err());
+    let mut wide = s.clone();
+    // Wider than the channel is (its free width is at most 4 Nm).
+    wide.planner.safety_distance_nm *= 3.1;
+    wide.planner.detection_range_nm *= 3.1;
+    assert!(check_witness(&wide, &route).is_err());
+    assert!(check_witness(s, &route[..route.len() / 2]).is_err());
+}
+
+/// The gap: the point of the witness nearest the obstacles is on the gap's bisector, and
+/// the free width there is 2·safety + ε, ε from 1e-7·safety to 0.5 Nm.
+#[test]
+fn offset_gaps_are_barely_wider_than_twice_the_safety_distance() {
+    let mut thin = 0;
+    let mut limited = 0;
+    for g in witnessed(Category::OffsetGap) {
+        let s = &g.scenario;
+        let safety = s.planner.safety_distance_nm;
+        assert_eq!(safety, 1.0);
+        let route = g.witness.as_deref().unwrap();
+        let nearest = |p: Vec2| {
+            let mut c: Vec<f64> = s.obstacles.iter().map(|o| o.clearance_nm(p)).collect();
+            c.sort_by(f64::total_cmp);
+            (c[0], c[1])
+        };
+        let at = *route
+            .iter()
+            .min_by(|a, b| nearest(**a).0.total_cmp(&nearest(**b).0))
+            .unwrap();
+        let (c1, c2) = nearest(at);
+        let width = c1 + c2;
+        let what = format!("offset-gap #{}: {c1} + {c2}", g.seed);
+        assert!(c1 >= safety && c1 <= safety + 0.25 + 1e-9, "{what}");
+        assert!(width >= 2.0 * safety * (1.0 + 1e-7) - 1e-12, "{what}");
+        assert!(width <= 2.0 * safety + 0.5 + 1e-9, "{what}");
+        thin += usize::from(width < 2.0 * safety + 1e-3);
+        limited += usize::from(s.ship.max_turn_rate_deg_per_min.is_some());
+        let track = s.goal.position - s.ship.position;
+        assert!(
+            (10.0 - 1e-9..=25.0 + 1e-9).contains(&track.norm()),
+            "{what}"
+        );
+    }
+    assert!(thin >= 3, "{thin} gaps within 1e-3 Nm of 2·safety");
+    assert!((1..=10).contains(&limited), "{limited} turn-limited");
+}
+
+/// Bend channels and bays are for turn-limited ships with a tightest turn of 0.3–1.5 Nm;
+/// the channel turns the route by 30–120°, and the end of the bay is too narrow to turn in.
+#[test]
+fn bends_and_bays_are_for_turn_limited_ships() {
+    for g in witnessed(Category::BendChannel) {
+        let (_, _, radius) = ship_limits(&g.scenario);
+        let r = radius.expect("turn-limited");
+        assert!(
+            (0.3 - 1e-9..=1.5 + 1e-9).contains(&r),
+            "bend-channel #{}: R {r}",
+            g.seed
+        );
+        let route = g.witness.as_deref().unwrap();
+        let n = route.len();
+        let first = unit_to_course_deg(route[1] - route[0]);
+        let last = unit_to_course_deg(route[n - 1] - route[n - 2]);
+        let bend = turn_deg(first, last).abs();
+        assert!(
+            (29.0..=121.0).contains(&bend),
+            "bend-channel #{}: {bend}°",
+            g.seed
+        );
+        assert!(turn_deg(g.scenario.ship.course_deg, first).abs() < 1e-6);
+    }
+    for g in witnessed(Category::Bay) {
+        let s = &g.scenario;
+        let (_, _, radius) = ship_limits(s);
+        let r = radius.expect("turn-limited");
+        assert!(
+            (0.3 - 1e-9..=1.5 + 1e-9).contains(&r),
+            "bay #{}: R {r}",
+            g.seed
+        );
+        // In the last few steps the ship is within R (less the safety distance) of a wall:
+        // half the free width is less than R.
+        let route = g.witness.as_deref().unwrap();
+        for p in &route[route.len() - 5..] {
+            let c = s
+                .obstacles
+                .iter()
+                .map(|o| o.clearance_nm(*p))
+                .fold(f64::INFINITY, f64::min);
+            assert!(c < s.planner.safety_distance_nm + r, "bay #{}: {c}", g.seed);
+        }
+    }
+}
+
+/// Boundary starts: the start's clearance is the safety distance to the last bit, or
+/// 1e-10–1e-6 Nm (times the scale) beyond it; half the ships turn-limited; some at a
+/// millionth of the scale, with the step still about a twelfth of the safety distance.
+#[test]
+fn boundary_starts_are_on_the_safety_boundary() {
+    let (mut exact, mut beyond, mut limited, mut micro) = (0, 0, 0, 0);
+    for seed in 0..40 {
+        let g = generate(Category::BoundaryStart, seed);
+        let s = &g.scenario;
+        let safety = s.planner.safety_distance_nm;
+        let scale = safety;
+        let c = s
+            .obstacles
+            .iter()
+            .map(|o| o.clearance_nm(s.ship.position))
+            .fold(f64::INFINITY, f64::min);
+        let what = format!("boundary-start #{seed}: {c} vs {safety}");
+        if c == safety {
+            exact += 1;
+        } else {
+            let excess = (c - safety) / scale;
+            assert!(
+                (1e-10 * (1.0 - 1e-3)..=1e-6 * (1.0 + 1e-3)).contains(&excess),
+                "{what}"
+            );
+            beyond += 1;
+        }
+        limited += usize::from(s.ship.max_turn_rate_deg_per_min.is_some());
+        if safety < 1.0 {
+            assert_eq!(safety, 1e-6, "{what}");
+            micro += 1;
+        }
+        let (step, _, _) = ship_limits(s);
+        assert!(
+            (safety / 16.0..=safety / 7.0).contains(&step),
+            "{what}: step {step}"
+        );
+        assert_eq!(s.planner.detection_range_nm, 1.5 * safety);
+    }
+    assert!(exact >= 8 && beyond >= 8, "{exact} exact, {beyond} beyond");
+    assert!((8..=32).contains(&limited), "{limited} of 40 turn-limited");
+    assert!(micro >= 2, "{micro} micro-scale");
+}
+
+/// Dense fields: 1 000–1 500 circles, a safety distance of 0.1–0.15 Nm, the detection range
+/// 1.5 times it, a step of 1/12 to 1/2 of it, a track of 20–40 Nm that the circles block.
+#[test]
+fn dense_fields_are_dense() {
+    for seed in 0..5 {
+        let g = generate(Category::DenseField, seed);
+        let s = &g.scenario;
+        let what = format!("dense-field #{seed}");
+        let safety = s.planner.safety_distance_nm;
+        assert!(
+            (1000..=1500).contains(&s.obstacles.len()),
+            "{what}: {}",
+            s.obstacles.len()
+        );
+        assert!((0.1..=0.15).contains(&safety), "{what}");
+        assert!(
+            (s.planner.detection_range_nm - 1.5 * safety).abs() < 1e-12,
+            "{what}"
+        );
+        let (step, turn, _) = ship_limits(s);
+        assert!(
+            (safety / 12.0 - 1e-12..=safety / 2.0 + 1e-12).contains(&step),
+            "{what}"
+        );
+        assert_eq!(turn, None);
+        let track = s.goal.position - s.ship.position;
+        assert!(
+            (20.0 - 1e-9..=40.0 + 1e-9).contains(&track.norm()),
+            "{what}"
+        );
+        let straight = brute_route_clearance(s, &[s.ship.position, s.goal.position]);
+        assert!(straight < safety, "{what}: the straight track is open");
+    }
 }

@@ -41,6 +41,32 @@
 //!
 //! When neither proof succeeds (a passage within about a cell of 2·s) the answer is `None`.
 //!
+//! # Witnessed categories
+//! The grid knows nothing of turning, and cannot see a passage narrower than about a cell
+//! beyond 2·s. The five categories of [`Category::WITNESSED`] (thin gaps, bends and bays
+//! for turn-limited ships, starts on the safety boundary, dense fields at a small safety
+//! distance) are therefore proven feasible by a *witness*: the generator designs a route
+//! together with the obstacles (straight legs, and circular arcs of at least 1.05 times the
+//! tightest turn R = V·dt / (2·sin(θ/2)), θ = rate·dt/60, where the ship is turn-limited;
+//! through a gap, the straight segment along the gap's perpendicular bisector through its
+//! midpoint), places the obstacles clear of it, and sails it: from the ship's position and
+//! initial course, every step aims at the point of the design exactly V·dt ahead and moves
+//! V·dt along that course. [`check_witness`] then proves the sailed route, independently
+//! of the design and of the planner, with its own point–segment and segment–segment
+//! distances: it starts at the ship, every step is V·dt long, turns at most θ from the
+//! course before it (the first from the initial course), keeps at least s from every circle
+//! and polygon edge over its whole length, and ends within the goal radius of the goal. The
+//! route starts outside every obstacle and never comes within s > 0 of an edge, so it never
+//! enters a polygon either: it is a safe route the ship can sail, which is a stronger proof
+//! than the grid's (which is for a ship that turns on the spot). A start exactly on the
+//! safety boundary is allowed by the convexity of the distance to a circle or an edge along
+//! a line: the first step passes when the start's own clearance (the formula of
+//! [`Obstacle::clearance_nm`]) is at least s and the step leaves the nearest point.
+//!
+//! A draw whose route fails the check is redrawn from a derived seed, as for the grid;
+//! after the same bounded number of draws, the draws of a fixed seed are used (a unit test checks that
+//! one of them passes), named after the seed asked for.
+//!
 //! The clearance of cell centres is computed exactly (the same formulas as
 //! [`Obstacle::clearance_nm`]), but only where it matters: each circle and polygon edge
 //! writes its distance into the cells within s + c of its bounding box, polygon interiors
@@ -57,6 +83,14 @@ use crate::geometry::{Vec2, point_segment_distance};
 use crate::model::{DEFAULT_GOAL_RADIUS_NM, Goal, PlannerConfig, Scenario, Ship};
 use crate::obstacle::{Circle, Obstacle, Polygon};
 use crate::units::{normalize_course_deg, unit_to_course_deg};
+
+mod bend_channel;
+mod boundary_start;
+mod dense_field;
+mod design;
+mod narrow_bay;
+mod offset_gap;
+mod witness;
 
 /// The kind of situation a generated scenario shows.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -86,16 +120,68 @@ pub enum Category {
     /// such gaps, or in a bay whose only way in is a channel that narrow through a wall
     /// 1–3 Nm thick; plus up to 3 circles. Infeasible.
     Enclosed,
+    /// A wall across the track with one gap, between two circles or a circle and the flat
+    /// end of a polygon, whose free width is 2·safety + ε, ε log-uniform from 1e-7·safety
+    /// to 0.5 Nm, its midpoint 0–10 Nm off the straight track; the walls (chains of circles
+    /// or polygons) reach 15–30 Nm beyond the track, or (half of them) are closed round the
+    /// goal by a U-shaped polygon, so that the gap is the only way. A quarter of the ships
+    /// turn at 30–90°/min at most. Feasible (witness through the gap).
+    OffsetGap,
+    /// A channel closed at both ends with one bend of 30–120°, its free width (width −
+    /// 2·safety) 1.2·R to 4 Nm, for a ship whose tightest turn has radius R = 0.3–1.5 Nm;
+    /// banks and caps are polygons; the start in the first leg heading along it, the goal
+    /// in the second. Feasible (witness round the bend).
+    BendChannel,
+    /// A turn-limited ship (R = 0.3–1.5 Nm) and the goal at the end of a U-shaped bay
+    /// 2–6 Nm deep whose free width is 0.2–1.9·R, too narrow to turn in, its axis in line
+    /// with the ship's approach; open water elsewhere. Feasible (witness straight in).
+    Bay,
+    /// The start on the safety boundary of a circle or a polygon edge, exactly (half of
+    /// them) or 1e-10–1e-6 Nm beyond it, heading away from it or along it; half the ships
+    /// turn-limited; then a field of 5–40 circles. A fifth are micro-scale: every length
+    /// and time step multiplied by 1e-6 (safety 1e-6 Nm), turn rates divided by it, and a
+    /// wall with a gap 2·safety + ε wide to pass instead of the field. Feasible (witness).
+    BoundaryStart,
+    /// 1 000–1 500 circles (radius 0.03–0.3 Nm) with a safety distance of 0.1–0.15 Nm, the
+    /// detection range 1.5 times it and the step 1/12 to 1/2 of it, over a route of
+    /// 20–40 Nm that has to weave through them. Feasible (witness).
+    DenseField,
 }
 
 impl Category {
-    /// Every category, in the order [`generate_mixed`] cycles through them.
-    pub const ALL: [Category; 5] = [
+    /// Every category, in the order [`generate_mixed`] cycles through them: the
+    /// [`Category::GRID_PROVEN`] ones, then the [`Category::WITNESSED`] ones.
+    pub const ALL: [Category; 10] = [
         Category::CircleField,
         Category::UTrap,
         Category::VTrap,
         Category::Channel,
         Category::Enclosed,
+        Category::OffsetGap,
+        Category::BendChannel,
+        Category::Bay,
+        Category::BoundaryStart,
+        Category::DenseField,
+    ];
+
+    /// The categories whose ground truth [`feasibility_by_grid`] proves, for a ship that
+    /// turns on the spot: random ships, default planner settings, tracks of 10–25 Nm.
+    pub const GRID_PROVEN: [Category; 5] = [
+        Category::CircleField,
+        Category::UTrap,
+        Category::VTrap,
+        Category::Channel,
+        Category::Enclosed,
+    ];
+
+    /// The categories proven feasible by a witness route the ship itself can sail (see the
+    /// module documentation), each with its own ships and settings.
+    pub const WITNESSED: [Category; 5] = [
+        Category::OffsetGap,
+        Category::BendChannel,
+        Category::Bay,
+        Category::BoundaryStart,
+        Category::DenseField,
     ];
 
     /// The category's name in reports and on command lines.
@@ -106,6 +192,11 @@ impl Category {
             Category::VTrap => "v-trap",
             Category::Channel => "channel",
             Category::Enclosed => "enclosed",
+            Category::OffsetGap => "offset-gap",
+            Category::BendChannel => "bend-channel",
+            Category::Bay => "bay",
+            Category::BoundaryStart => "boundary-start",
+            Category::DenseField => "dense-field",
         }
     }
 
@@ -130,7 +221,17 @@ impl Category {
             Category::VTrap => 2,
             Category::Channel => 3,
             Category::Enclosed => 4,
+            Category::OffsetGap => 5,
+            Category::BendChannel => 6,
+            Category::Bay => 7,
+            Category::BoundaryStart => 8,
+            Category::DenseField => 9,
         }
+    }
+
+    /// True for the [`Category::WITNESSED`] ones.
+    pub fn is_witnessed(self) -> bool {
+        Self::WITNESSED.contains(&self)
     }
 }
 
@@ -168,8 +269,12 @@ pub struct Generated {
     pub seed: u64,
     /// The scenario; it validates.
     pub scenario: Scenario,
-    /// Ground truth, proven by [`feasibility_by_grid`]; always `category.feasibility()`.
+    /// Ground truth, proven by [`feasibility_by_grid`] or by the witness; always
+    /// `category.feasibility()`.
     pub feasibility: Feasibility,
+    /// For the [`Category::WITNESSED`] categories, the route that proves the scenario
+    /// feasible (see [`check_witness`]): the ship's position, then one point per step.
+    pub witness: Option<Vec<Vec2>>,
 }
 
 /// Extra clearance, Nm, beyond the safety distance that generated starts and goals keep
@@ -203,8 +308,13 @@ const MAX_GRID_CELLS: f64 = (1u64 << 26) as f64;
 /// on an initial course within 60° of the goal's bearing, a quarter of them with a turn-rate
 /// limit of 30–90°/min; the goal radius is 0.2 Nm, the planner settings are
 /// [`PlannerConfig::default`], and the name is e.g. `u-trap #7`.
+///
+/// The [`Category::WITNESSED`] categories set their own ships and settings (see each).
 pub fn generate(category: Category, seed: u64) -> Generated {
     let name = format!("{} #{seed}", category.name());
+    if category.is_witnessed() {
+        return generate_witnessed(category, seed, &name);
+    }
     let want = category.feasibility();
     for attempt in 0..ATTEMPTS {
         let mut rng = Rng::new(mix(&[seed, category.index(), attempt]));
@@ -220,6 +330,7 @@ pub fn generate(category: Category, seed: u64) -> Generated {
                 seed,
                 scenario,
                 feasibility: want,
+                witness: None,
             };
         }
     }
@@ -231,11 +342,54 @@ pub fn generate(category: Category, seed: u64) -> Generated {
         seed,
         scenario,
         feasibility: want,
+        witness: None,
     }
 }
 
+/// The draw of a witnessed category for `seed`, or else that of [`FALLBACK_SEED`].
+fn generate_witnessed(category: Category, seed: u64, name: &str) -> Generated {
+    let found = witnessed_draw(category, seed, name)
+        .or_else(|| witnessed_draw(category, FALLBACK_SEED, name))
+        .expect("a draw of the fallback seed passes (unit test)");
+    Generated {
+        category,
+        seed,
+        scenario: found.scenario,
+        feasibility: Feasibility::Feasible,
+        witness: Some(found.route),
+    }
+}
+
+/// The seed whose draws are used when none of a seed's draws passes.
+const FALLBACK_SEED: u64 = 0;
+
+/// The first of `ATTEMPTS` draws for `seed` whose witness passes the check.
+fn witnessed_draw(category: Category, seed: u64, name: &str) -> Option<design::Witnessed> {
+    (0..ATTEMPTS).find_map(|attempt| {
+        let mut rng = Rng::new(mix(&[seed, category.index(), attempt]));
+        let layout = match category {
+            Category::OffsetGap => offset_gap::offset_gap(&mut rng),
+            Category::BendChannel => bend_channel::bend_channel(&mut rng),
+            Category::Bay => narrow_bay::bay(&mut rng),
+            Category::BoundaryStart => boundary_start::boundary_start(&mut rng),
+            Category::DenseField => dense_field::dense_field(&mut rng),
+            _ => None,
+        }?;
+        design::place(&mut rng, layout, name)
+    })
+}
+
+/// Proves that `route` is a safe route `scenario`'s ship can sail, or says why not; see
+/// the module documentation. [`Generated::witness`] passes it.
+///
+/// # Errors
+/// The first thing wrong with the route, in words.
+pub fn check_witness(scenario: &Scenario, route: &[Vec2]) -> Result<(), String> {
+    witness::check(scenario, route)
+}
+
 /// The `index`-th scenario of a mixed sequence: the categories in the order of
-/// [`Category::ALL`] (`index % 5`), each with a seed derived from `seed` and `index`; the
+/// [`Category::ALL`] (`index % 10`), each with a seed derived from `seed` and `index`; the
 /// derived seed is the result's `seed`, so `generate(g.category, g.seed)` gives it again.
 pub fn generate_mixed(index: u64, seed: u64) -> Generated {
     let category = Category::ALL[(index % Category::ALL.len() as u64) as usize];
@@ -717,6 +871,8 @@ fn draw(category: Category, rng: &mut Rng) -> Option<Layout> {
         Category::VTrap => v_trap(rng),
         Category::Channel => channel(rng),
         Category::Enclosed => enclosed(rng),
+        // The witnessed categories are drawn by `witnessed_draw`.
+        _ => None,
     }
 }
 
@@ -1051,6 +1207,8 @@ fn fallback(category: Category) -> Layout {
         Category::Enclosed => (0..24)
             .map(|k| circle(v(18.0, 0.0) + polar(3.5, TAU * k as f64 / 24.0), 0.8))
             .collect(),
+        // The witnessed categories have their own fallback.
+        _ => Vec::new(),
     };
     Layout {
         length: 18.0,
@@ -1127,7 +1285,7 @@ mod tests {
     /// The rasterized clearance is exact below the band and not below it elsewhere.
     #[test]
     fn grid_clearance_matches_brute_force() {
-        for (k, category) in Category::ALL.into_iter().enumerate() {
+        for (k, category) in Category::GRID_PROVEN.into_iter().enumerate() {
             let g = generate(category, 1000 + k as u64);
             let cell = 0.25;
             let grid = Grid::build(&g.scenario, cell).unwrap();
@@ -1157,7 +1315,7 @@ mod tests {
 
     #[test]
     fn fallbacks_are_proven() {
-        for category in Category::ALL {
+        for category in Category::GRID_PROVEN {
             for seed in 0..4 {
                 let mut rng = Rng::new(seed);
                 let s = realize(&mut rng, fallback(category), "fallback").unwrap();
@@ -1173,7 +1331,7 @@ mod tests {
     #[test]
     fn every_draw_shape_is_a_valid_polygon_or_circle() {
         // Draws that fail are redrawn; make sure most succeed, so generation stays fast.
-        for category in Category::ALL {
+        for category in Category::GRID_PROVEN {
             let mut ok = 0;
             for seed in 0..40 {
                 let mut rng = Rng::new(mix(&[seed, category.index(), 0]));
@@ -1192,7 +1350,7 @@ mod tests {
     /// segment clearance: it keeps the safety distance everywhere.
     #[test]
     fn conservative_paths_are_safe() {
-        for category in Category::ALL {
+        for category in Category::GRID_PROVEN {
             for seed in 0..3 {
                 let s = generate(category, seed).scenario;
                 let cell = generation_cell_nm(&s);
@@ -1236,5 +1394,14 @@ mod tests {
         assert_eq!(feasibility_by_grid(&s, 0.1), Some(Feasibility::Feasible));
         assert_eq!(feasibility_by_grid(&s, 0.0), None);
         assert_eq!(feasibility_by_grid(&s, f64::NAN), None);
+    }
+
+    /// The fallback of the witnessed categories: the fixed seed's draws pass.
+    #[test]
+    fn witnessed_fallbacks_pass() {
+        for category in Category::WITNESSED {
+            let w = witnessed_draw(category, FALLBACK_SEED, "fallback").expect("a draw passes");
+            assert_eq!(check_witness(&w.scenario, &w.route), Ok(()), "{category}");
+        }
     }
 }
