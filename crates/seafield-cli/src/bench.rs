@@ -23,7 +23,8 @@ use crate::{identity, say, shown};
 const TRUTH_CELL_NM: f64 = 0.05;
 
 /// A route point may come this much below the safety distance (rounding) before the
-/// independent check counts a violation, Nm.
+/// independent check counts a violation, Nm; for a safety distance below 1 Nm, this
+/// fraction of it (the micro-scale generated scenarios have 1e-6 Nm).
 const SAFETY_TOLERANCE_NM: f64 = 1e-9;
 
 /// Scenarios planned between two evaluation passes: bounds the plans held in memory.
@@ -47,7 +48,8 @@ Every file is read and validated before planning starts.
 Each scenario is planned on its own (seafield plan's planner), timed around the planning
 alone. The route is then measured, and checked by brute force: for every segment of the
 route the smallest clearance to every obstacle must be at least the safety distance (less
-1e-9 Nm for rounding); a segment below it is a safety violation.
+1e-9 Nm for rounding, or 1e-9 of it when it is below 1 Nm); a segment below it is a safety
+violation.
 
 Prints a table on stdout, one row per category and a total; a progress bar on stderr when
 stderr is a terminal.";
@@ -104,13 +106,13 @@ pub struct BenchArgs {
     /// Directory of scenario files (.toml, .json; searched recursively), or one file
     #[arg(value_name = "PATH")]
     pub path: Option<PathBuf>,
-    /// Plan N generated scenarios instead (all five categories in turn, or --category)
+    /// Plan N generated scenarios instead (all ten categories in turn, or --category)
     #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
     pub random: Option<u64>,
     /// Seed of the generated scenarios (with --random) [default: 1]
     #[arg(long, value_name = "S", requires = "random", conflicts_with = "path")]
     pub seed: Option<u64>,
-    /// Only scenarios of this category (with --random: one of the five below)
+    /// Only scenarios of this category (with --random: one of the ten below)
     #[arg(long, value_name = "NAME")]
     pub category: Option<String>,
     /// Also write everything, with one row per scenario, as JSON to this file
@@ -663,7 +665,9 @@ fn evaluate(case: &Case, plan: &Plan, time: Duration) -> Row {
     let s = &case.scenario;
     let m = seafield::metrics::evaluate(&plan.points, &s.obstacles);
     let checked = checked_clearance(&plan.points, &s.obstacles);
-    let violation = checked.is_some_and(|c| c < s.planner.safety_distance_nm - SAFETY_TOLERANCE_NM);
+    let safety = s.planner.safety_distance_nm;
+    let tolerance = SAFETY_TOLERANCE_NM * safety.min(1.0);
+    let violation = checked.is_some_and(|c| c < safety - tolerance);
     let reached = plan.outcome.is_reached();
     let failure = if violation {
         Some(Failure::SafetyViolation)

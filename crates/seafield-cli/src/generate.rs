@@ -14,9 +14,9 @@ use crate::say;
 
 /// The categories as the help text describes them.
 pub const CATEGORIES_HELP: &str = "\
-Categories (every scenario validates; start and goal 10-25 Nm apart, 8-16 kn, a quarter
-with a turn-rate limit of 30-90 deg/min, default planner settings; the ground truth is
-proven on a grid, independently of the planner):
+Categories (every scenario validates). The first five: start and goal 10-25 Nm apart,
+8-16 kn, a quarter with a turn-rate limit of 30-90 deg/min, default planner settings; the
+ground truth is proven on a grid, independently of the planner:
   circle-field  5-40 circles (radius 0.1-1 Nm) within 6 Nm of the straight track, some
                 dead on it                                                    feasible
   u-trap        a U-shaped trap 3-8 Nm across, open towards the start, across the track
@@ -28,13 +28,28 @@ proven on a grid, independently of the planner):
                 behind such a passage), plus up to 3 circles                  feasible
   enclosed      the goal enclosed 2.3-5 Nm away by a ring of circles, two C-shaped
                 polygons, or a bay, with gaps narrower than 2*safety          infeasible
-The ground truth is that of a ship that can turn on the spot: with a turn-rate limit, a
-feasible scenario may have no route the ship can follow (a tight bend in a channel).";
+That ground truth is that of a ship that can turn on the spot: with a turn-rate limit, a
+feasible scenario may have no route the ship can follow (a tight bend in a channel).
+The other five (issue 6) are each proven feasible by a witness: a route built with the
+scenario and checked independently, which the ship itself can sail (steps of V*dt, turns
+within the turn-rate limit from its initial course, the safety distance kept everywhere):
+  offset-gap    a wall across the track (circles and/or polygons) with one gap of
+                2*safety + 1e-7*safety to 0.5 Nm, 0-10 Nm off the track; the walls reach
+                15-30 Nm beyond it or close round the goal                    feasible
+  bend-channel  a closed channel with one bend of 30-120 deg, free width 1.2*R to 4 Nm,
+                for a ship whose tightest turn has radius R = 0.3-1.5 Nm      feasible
+  bay           the goal at the end of a bay too narrow to turn in (free width
+                0.2-1.9*R), in line with the approach of a turn-limited ship  feasible
+  boundary-start  the start on the safety boundary of a circle or polygon (exactly, or
+                1e-10-1e-6 Nm beyond), heading away or along it, then a field of
+                circles; a fifth at a millionth of the scale, through a gap   feasible
+  dense-field   1000-1500 circles, safety 0.1-0.15 Nm, a step of 1/12 to 1/2 of it,
+                a route of 20-40 Nm weaving through                           feasible";
 
 pub const GENERATE_LONG_ABOUT: &str = "\
 Writes N seeded random scenarios, with a known answer, as scenario files in DIR.
 
-Without --category the scenarios cycle through the five categories (index % 5, in the
+Without --category the scenarios cycle through the ten categories (index % 10, in the
 order below), each with a seed derived from --seed and its index; with --category they are
 all of that category, with the seeds --seed, --seed + 1, ... The same arguments always give
 the same files, byte for byte.
@@ -70,7 +85,7 @@ pub struct GenerateArgs {
     /// Directory to write them to (created if needed)
     #[arg(long, value_name = "DIR")]
     pub out: PathBuf,
-    /// Only scenarios of this category (default: all five in turn)
+    /// Only scenarios of this category (default: all ten in turn)
     #[arg(long, value_name = "NAME", value_parser = category_names())]
     pub category: Option<String>,
     /// Write JSON files instead of TOML
