@@ -7,7 +7,7 @@ use std::path::{Path, PathBuf};
 use anyhow::{Result, anyhow};
 use clap::Args;
 use rayon::prelude::*;
-use seafield::generate::{Category, Generated, generate, generate_mixed};
+use seafield::generate::{Category, Generated, generate, generate_all_mixed};
 use seafield_io::{scenario_to_json, scenario_to_toml, write_file_atomic};
 
 use crate::say;
@@ -114,7 +114,7 @@ pub fn category(name: &str) -> Result<Category> {
 pub fn generated(index: u64, seed: u64, category: Option<Category>) -> Generated {
     match category {
         Some(c) => generate(c, seed.wrapping_add(index)),
-        None => generate_mixed(index, seed),
+        None => generate_all_mixed(index, seed),
     }
 }
 

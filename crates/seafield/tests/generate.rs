@@ -4,7 +4,7 @@
 
 use seafield::generate::{
     Category, ENDPOINT_MARGIN_NM, Feasibility, Generated, check_witness, feasibility_by_grid,
-    generate, generate_mixed, generation_cell_nm,
+    generate, generate_all_mixed, generate_mixed, generation_cell_nm,
 };
 use seafield::units::{distance_nm, turn_deg, unit_to_course_deg};
 use seafield::{Circle, Goal, Obstacle, PlannerConfig, Polygon, Scenario, Ship, Vec2};
@@ -113,11 +113,19 @@ fn enclosed_goals_are_infeasible() {
 fn mixed_sequences_cycle_the_categories_and_repeat() {
     for index in 0..20 {
         let g = generate_mixed(index, 7);
-        assert_eq!(g.category, Category::ALL[(index % 10) as usize]);
+        assert_eq!(g.category, Category::GRID_PROVEN[(index % 5) as usize]);
         assert_eq!(generate(g.category, g.seed), g);
         assert_eq!(generate_mixed(index, 7), g);
+        let a = generate_all_mixed(index, 7);
+        assert_eq!(a.category, Category::ALL[(index % 10) as usize]);
+        assert_eq!(generate(a.category, a.seed), a);
+        // The same seeds: the two sequences agree on the grid-proven categories.
+        assert_eq!(a.seed, g.seed);
+        if index % 10 < 5 {
+            assert_eq!(a, g);
+        }
     }
-    assert_ne!(generate_mixed(0, 7).seed, generate_mixed(10, 7).seed);
+    assert_ne!(generate_mixed(0, 7).seed, generate_mixed(5, 7).seed);
     assert_ne!(generate_mixed(0, 7).seed, generate_mixed(0, 8).seed);
 }
 

@@ -149,7 +149,7 @@ pub enum Category {
 }
 
 impl Category {
-    /// Every category, in the order [`generate_mixed`] cycles through them: the
+    /// Every category, in the order [`generate_all_mixed`] cycles through them: the
     /// [`Category::GRID_PROVEN`] ones, then the [`Category::WITNESSED`] ones.
     pub const ALL: [Category; 10] = [
         Category::CircleField,
@@ -165,7 +165,8 @@ impl Category {
     ];
 
     /// The categories whose ground truth [`feasibility_by_grid`] proves, for a ship that
-    /// turns on the spot: random ships, default planner settings, tracks of 10–25 Nm.
+    /// turns on the spot: random ships, default planner settings, tracks of 10–25 Nm; in
+    /// the order [`generate_mixed`] cycles through them.
     pub const GRID_PROVEN: [Category; 5] = [
         Category::CircleField,
         Category::UTrap,
@@ -388,11 +389,23 @@ pub fn check_witness(scenario: &Scenario, route: &[Vec2]) -> Result<(), String> 
     witness::check(scenario, route)
 }
 
-/// The `index`-th scenario of a mixed sequence: the categories in the order of
-/// [`Category::ALL`] (`index % 10`), each with a seed derived from `seed` and `index`; the
-/// derived seed is the result's `seed`, so `generate(g.category, g.seed)` gives it again.
+/// The `index`-th scenario of a mixed sequence of the grid-proven categories: those of
+/// [`Category::GRID_PROVEN`] in order (`index % 5`), each with a seed derived from `seed`
+/// and `index`; the derived seed is the result's `seed`, so `generate(g.category, g.seed)`
+/// gives it again.
 pub fn generate_mixed(index: u64, seed: u64) -> Generated {
-    let category = Category::ALL[(index % Category::ALL.len() as u64) as usize];
+    mixed(&Category::GRID_PROVEN, index, seed)
+}
+
+/// The `index`-th scenario of a mixed sequence of every category: [`Category::ALL`] in
+/// order (`index % 10`), with the seeds of [`generate_mixed`], so that the two sequences
+/// agree wherever they give the same category (`index % 10 < 5`).
+pub fn generate_all_mixed(index: u64, seed: u64) -> Generated {
+    mixed(&Category::ALL, index, seed)
+}
+
+fn mixed(categories: &[Category], index: u64, seed: u64) -> Generated {
+    let category = categories[(index % categories.len() as u64) as usize];
     generate(category, mix(&[seed, index]))
 }
 
