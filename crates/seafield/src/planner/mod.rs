@@ -687,7 +687,7 @@ impl<'p, 'a> Steps<'p, 'a> {
             // narrow passage refuses the pursuit's course.
             let look = (2.0 * self.planner.step_nm).max(self.planner.orbit_radius_nm);
             let in_passage = exact.iter().any(|&(a, b)| (a..=b).contains(&s));
-            let carrot = if in_passage && self.planner.max_turn_deg.is_none() {
+            let carrot = if in_passage {
                 chord
             } else {
                 point_at(path, cum, s + look)
@@ -1212,9 +1212,14 @@ impl Planner<'_> {
         let (path, mid_lines) = passage::through_gaps(&path, &self.index, params);
         let mut mode = guide_mode(path, leave);
         if let Mode::Guide { cum, exact, .. } = &mut mode {
-            // From a few steps before the entry, so that the ship is on the path by then.
-            let before = 4.0 * self.step_nm;
-            exact.extend(mid_lines.iter().map(|&i| (cum[i] - before, cum[i + 1])));
+            // From the leg before the entry to the leg after the exit: the ship is on the
+            // path by the entry, and leaves the narrow part along the path.
+            let last = cum.len() - 1;
+            exact.extend(
+                mid_lines
+                    .iter()
+                    .map(|&i| (cum[i.saturating_sub(1)], cum[(i + 2).min(last)])),
+            );
         }
         mode
     }

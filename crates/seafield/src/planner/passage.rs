@@ -107,6 +107,9 @@ fn gap_on(a: Vec2, b: Vec2, prims: &[Primitive], band_nm: f64) -> Option<Gap> {
     best
 }
 
+/// How many path vertices before a gap's entry, and after its exit, may be cut short.
+const REJOIN_WINDOW: usize = 48;
+
 /// Settings of [`through_gaps`].
 #[derive(Clone, Copy, Debug)]
 pub(super) struct PassageParams {
@@ -131,11 +134,12 @@ pub(super) fn through_gaps(
         return (Vec::new(), Vec::new());
     };
     let mut mid_lines = Vec::new();
+    let mut passed: Vec<Vec2> = Vec::new();
     let clear = |a: Vec2, b: Vec2| index.segment_nearest_below(a, b, p.clear_nm).is_none();
     let roomy = |q: Vec2| {
         index
             .nearest(q)
-            .is_none_or(|c| c.clearance_nm >= p.clear_nm + p.band_nm)
+            .is_none_or(|c| c.clearance_nm >= p.clear_nm + p.band_nm + p.step_nm)
     };
     let mut out = vec![first];
     let mut prims = Vec::new();
@@ -145,27 +149,41 @@ pub(super) fn through_gaps(
         let reach = 0.5 * a.distance(b) + p.clear_nm + p.band_nm;
         prims.clear();
         index.primitives_near((a + b) * 0.5, reach, &mut prims);
-        let gap =
-            gap_on(a, b, &prims, p.clear_nm + p.band_nm).filter(|g| g.width_nm >= 2.0 * p.clear_nm);
+        // A gap already passed is not passed again from its far side.
+        let gap = gap_on(a, b, &prims, p.clear_nm + p.band_nm).filter(|g| {
+            g.width_nm >= 2.0 * p.clear_nm
+                && passed.iter().all(|m: &Vec2| m.distance(g.mid) > p.step_nm)
+        });
         let mut next = i + 1;
         if let Some(g) = gap {
             'sizes: for k in [1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0] {
                 let half = k * p.step_nm.max(p.band_nm);
                 let (entry, exit) = (g.mid - g.along * half, g.mid + g.along * half);
-                if !(roomy(entry) && roomy(exit) && clear(entry, exit) && clear(a, entry)) {
+                if !(roomy(entry) && roomy(exit) && clear(entry, exit)) {
                     continue;
                 }
-                // Rejoin the path at the first vertex after the gap that the exit sees.
-                for (j, &rejoin) in path.iter().enumerate().take(i + 4).skip(i + 1) {
-                    if clear(exit, rejoin) {
-                        mid_lines.push(out.len());
-                        out.extend([entry, exit]);
-                        next = j;
-                        if j > i + 1 || rejoin != exit {
-                            out.push(rejoin);
-                        }
-                        break 'sizes;
+                // Leave the path at its earliest point (within a window) that sees the
+                // entry, and rejoin it at the last one the exit sees: a path that wraps
+                // round one side of the gap is cut short on both sides.
+                // Never back into the passage before: from its exit on.
+                let first_back = out
+                    .len()
+                    .saturating_sub(REJOIN_WINDOW)
+                    .max(mid_lines.last().map_or(0, |&m| m + 1));
+                let Some(leave) = (first_back..out.len()).find(|&b| clear(out[b], entry)) else {
+                    continue;
+                };
+                let last = (i + REJOIN_WINDOW).min(path.len() - 1);
+                if let Some(j) = (i + 1..=last).rev().find(|&j| clear(exit, path[j])) {
+                    out.truncate(leave + 1);
+                    passed.push(g.mid);
+                    mid_lines.push(out.len());
+                    out.extend([entry, exit]);
+                    if path[j] != exit {
+                        out.push(path[j]);
                     }
+                    next = j;
+                    break 'sizes;
                 }
             }
         }
