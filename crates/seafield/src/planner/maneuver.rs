@@ -17,7 +17,7 @@ use std::cmp::Ordering;
 use std::collections::{BinaryHeap, HashSet};
 
 use crate::geometry::{Vec2, closest_on_segment};
-use crate::units::{course_to_unit, normalize_course_deg};
+use crate::units::{course_to_unit, normalize_course_deg, turn_deg, unit_to_course_deg};
 
 /// Settings of [`search`]; see [`crate::model::PlannerConfig`] for where they come from.
 #[derive(Clone, Copy, Debug)]
@@ -62,8 +62,8 @@ struct Node {
     position: Vec2,
     course_deg: f64,
     parent: usize,
-    /// The turn per step of the manoeuvre that led here, and how many steps it was held.
-    turn_deg: f64,
+    /// The manoeuvre that led here ([`turn_of`]), and how many steps it was held.
+    action: usize,
     held: usize,
     /// Steps from the start.
     g: usize,
@@ -128,7 +128,7 @@ pub(super) fn search(
         position: start,
         course_deg,
         parent: usize::MAX,
-        turn_deg: 0.0,
+        action: 0,
         held: 0,
         g: 0,
     }];
@@ -150,12 +150,14 @@ pub(super) fn search(
             return None;
         }
         let from = nodes[node];
-        for turn in [0.0, -0.5 * t, 0.5 * t, -t, t] {
+        // Five fixed turns, and one that steers for the goal: the goal may only be
+        // reached along one line (into a bay), which fixed turns would rarely hit.
+        for action in 0..6 {
             let (mut p, mut c) = (from.position, from.course_deg);
             let mut ok = true;
             let mut finished = None;
             for k in 1..=hold {
-                c = normalize_course_deg(c + turn);
+                c = normalize_course_deg(c + turn_of(action, p, c, t, goal));
                 let q = p + course_to_unit(c) * l;
                 if !step_ok(p, q) {
                     ok = false;
@@ -175,13 +177,14 @@ pub(super) fn search(
                 position: p,
                 course_deg: c,
                 parent: node,
-                turn_deg: turn,
+                action,
                 held,
                 g: from.g + held,
             };
+
             if finished.is_some() {
                 nodes.push(n);
-                return Some(replay(&nodes, nodes.len() - 1, l));
+                return Some(replay(&nodes, nodes.len() - 1, l, t, goal));
             }
             if seen.insert(key(p, c)) {
                 nodes.push(n);
@@ -196,9 +199,28 @@ pub(super) fn search(
     None
 }
 
+/// The turn of one step of manoeuvre `action` at (`p`, `c`): straight, half or hard to
+/// port or starboard, or (5) towards the goal within the limit `t`, degrees.
+fn turn_of(action: usize, p: Vec2, c: f64, t: f64, goal: Vec2) -> f64 {
+    match action {
+        0 => 0.0,
+        1 => -0.5 * t,
+        2 => 0.5 * t,
+        3 => -t,
+        4 => t,
+        _ => turn_deg(c, unit_to_course_deg(goal - p)).clamp(-t, t),
+    }
+}
+
 /// The steps from the start to node `last`, replayed with the same arithmetic as the
 /// search so that every point is the one that was checked.
-fn replay(nodes: &[Node], last: usize, step_nm: f64) -> Vec<(f64, Vec2)> {
+fn replay(
+    nodes: &[Node],
+    last: usize,
+    step_nm: f64,
+    max_turn_deg: f64,
+    goal: Vec2,
+) -> Vec<(f64, Vec2)> {
     let mut chain = Vec::new();
     let mut i = last;
     while nodes[i].parent != usize::MAX {
@@ -211,7 +233,7 @@ fn replay(nodes: &[Node], last: usize, step_nm: f64) -> Vec<(f64, Vec2)> {
     for i in chain {
         let n = nodes[i];
         for _ in 0..n.held {
-            c = normalize_course_deg(c + n.turn_deg);
+            c = normalize_course_deg(c + turn_of(n.action, p, c, max_turn_deg, goal));
             p += course_to_unit(c) * step_nm;
             out.push((c, p));
         }
@@ -222,7 +244,6 @@ fn replay(nodes: &[Node], last: usize, step_nm: f64) -> Vec<(f64, Vec2)> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::units::turn_deg;
 
     #[test]
     fn finds_a_turn_out_of_a_dead_end_and_keeps_the_limits() {

@@ -432,6 +432,8 @@ pub struct Steps<'p, 'a> {
     global_stalls: Vec<Vec2>,
     /// Manoeuvre searches made so far.
     maneuvers: usize,
+    /// No withdrawal goes back before this step (the end of the last manoeuvre).
+    committed_step: usize,
     /// Whether the last guide path came from the wide level.
     last_wide: bool,
 }
@@ -461,6 +463,7 @@ impl<'p, 'a> Steps<'p, 'a> {
             path_hint: None,
             global_stalls: Vec::new(),
             maneuvers: 0,
+            committed_step: 0,
             last_wide: false,
         };
         steps.pending.push_back(steps.point());
@@ -819,6 +822,12 @@ impl<'p, 'a> Steps<'p, 'a> {
     /// obstacles is used. No path among a subset of the obstacles proves that there is none
     /// among all of them, so either answer of "unreachable" is final.
     fn escape(&mut self) -> bool {
+        // A turn-limited ship that stalls again near the goal may need to line up with a
+        // narrow way in: a search finds it, where the guide's corners cannot be followed.
+        // Not at the first stall: the guide usually gets the ship on.
+        if !self.escapes.is_empty() && self.maneuver(true) {
+            return true;
+        }
         let pl = self.planner;
         let cfg = &pl.scenario.planner;
         let goal = pl.target;
@@ -838,7 +847,7 @@ impl<'p, 'a> Steps<'p, 'a> {
                 .iter()
                 .filter(|p| p.distance(stall) < 2.0 * cfg.detection_range_nm)
                 .count();
-            if near >= 2 && self.maneuver() {
+            if near >= 2 && self.maneuver(false) {
                 return true;
             }
             if near >= 2 {
@@ -996,11 +1005,19 @@ impl<'p, 'a> Steps<'p, 'a> {
     /// route from there to any later point plus the shortest path on from that point
     /// (the triangle inequality), so the guide from the earliest point gives the shortest
     /// route that the points already handed out allow.
+    ///
+    /// A manoeuvre's steps are never cut: they got the ship out of a place the field and
+    /// the guide could not, and going back before them would lead it there again.
     fn withdrawal_point(&self, within: Option<(Vec2, f64)>) -> Option<usize> {
+        let front = self.step + 1 - self.pending.len();
+        let first = self.committed_step.saturating_sub(front);
         let k = self
             .pending
             .iter()
-            .position(|q| within.is_none_or(|(c, r)| q.position.distance(c) <= r))?;
+            .enumerate()
+            .skip(first)
+            .find(|(_, q)| within.is_none_or(|(c, r)| q.position.distance(c) <= r))?
+            .0;
         (k + 1 < self.pending.len()).then_some(k)
     }
 
@@ -1041,9 +1058,19 @@ impl<'p, 'a> Steps<'p, 'a> {
                     return;
                 }
                 None => {
-                    self.mode = Mode::Field;
+                    self.committed_step = self.step;
+                    // On along the guide from where the manoeuvre ended: the field is what
+                    // led the ship into trouble.
+                    self.mode = match pl
+                        .local_guide(self.position)
+                        .path_within(self.position, goal, Prefer::Auto)
+                        .0
+                    {
+                        GuidePath::Path(p) => pl.guide_mode(p, None),
+                        GuidePath::Unreachable { .. } => Mode::Field,
+                    };
                     self.since_progress = 0;
-                    self.best_goal_nm = self.position.distance(goal);
+                    self.best_goal_nm = f64::INFINITY;
                 }
             }
         }
@@ -1052,7 +1079,7 @@ impl<'p, 'a> Steps<'p, 'a> {
         if self.step == 0
             && pl.max_turn_deg.is_some()
             && !pl.state_safe(&self.nearby.prims, self.position, self.course_deg)
-            && self.maneuver()
+            && self.maneuver(false)
         {
             return;
         }
@@ -1095,7 +1122,7 @@ impl<'p, 'a> Steps<'p, 'a> {
             _ => None,
         };
         let Some((course, to)) = hinted.or_else(|| self.nearest_admissible(desired)) else {
-            if self.maneuver() {
+            if self.maneuver(false) {
                 return;
             }
             let within = if pl.max_turn_deg.is_some() {
@@ -1123,7 +1150,10 @@ impl<'p, 'a> Steps<'p, 'a> {
     /// For a turn-limited ship: searches its manoeuvres ([`maneuver::search`]) from the
     /// present state along the local guide, and follows what it finds. False when the ship
     /// has no turn limit, the searches are used up, or none is found.
-    fn maneuver(&mut self) -> bool {
+    ///
+    /// With `near_goal_only`, only when the goal is within twice the search's horizon
+    /// along the guide (then the search goes all the way to it).
+    fn maneuver(&mut self, near_goal_only: bool) -> bool {
         let pl = self.planner;
         let Some(turn) = pl.max_turn_deg else {
             return false;
@@ -1131,7 +1161,6 @@ impl<'p, 'a> Steps<'p, 'a> {
         if self.maneuvers >= MAX_MANEUVERS {
             return false;
         }
-        self.maneuvers += 1;
         let goal = &pl.scenario.goal;
         let path = match pl
             .local_guide(self.position)
@@ -1141,6 +1170,12 @@ impl<'p, 'a> Steps<'p, 'a> {
             GuidePath::Path(p) => p,
             GuidePath::Unreachable { .. } => vec![self.position, pl.target],
         };
+        let horizon = 6.0 + 4.0 * pl.orbit_radius_nm;
+        let total: f64 = path.windows(2).map(|w| w[0].distance(w[1])).sum();
+        if near_goal_only && total > 2.0 * horizon {
+            return false;
+        }
+        self.maneuvers += 1;
         let target = maneuver::Target {
             path: &path,
             goal_radius_nm: goal.radius_nm,
@@ -1150,7 +1185,12 @@ impl<'p, 'a> Steps<'p, 'a> {
             max_turn_deg: turn,
             hold_steps: 3,
             max_expansions: 50_000,
-            progress_nm: 6.0 + 4.0 * pl.orbit_radius_nm,
+            // Near the goal, to the goal itself: the last part (a bay) is the hard one.
+            progress_nm: if total <= 2.0 * horizon {
+                f64::INFINITY
+            } else {
+                horizon
+            },
         };
         let clear = pl.safety_nm() + pl.slack_nm;
         let step_ok = |a: Vec2, b: Vec2| pl.index.segment_nearest_below(a, b, clear).is_none();
@@ -1160,14 +1200,15 @@ impl<'p, 'a> Steps<'p, 'a> {
             pl.index.primitives_near(p, pl.reach_nm, &mut prims);
             pl.state_safe(&prims, p, c)
         };
-        match maneuver::search(
+        let found = maneuver::search(
             self.position,
             self.course_deg,
             &target,
             &params,
             step_ok,
             accept,
-        ) {
+        );
+        match found {
             Some(steps) if !steps.is_empty() => {
                 self.mode = Mode::Script {
                     steps: steps.into(),
