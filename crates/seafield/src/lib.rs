@@ -17,7 +17,8 @@
 //!   ([`guide`]); when one exists, the default escape ([`EscapeStrategy::Guide`]) follows it.
 //!
 //! # Modules
-//! [`model`] (scenario, settings, validation), [`geometry`], [`obstacle`], [`index`]
+//! [`model`] (scenario, settings, validation), [`frame`] (latitude/longitude ↔ the local
+//! plane), [`geometry`], [`obstacle`], [`index`]
 //! (R-tree), [`field`] (forces, potential), [`guide`] (shortest safe path), [`planner`]
 //! (the step loop), [`mod@plan`] (results), [`metrics`], [`generate`] (seeded test scenarios
 //! with a proven ground truth), [`units`].
@@ -47,6 +48,7 @@
 //! ```
 
 pub mod field;
+pub mod frame;
 pub mod generate;
 pub mod geometry;
 pub mod guide;
@@ -58,6 +60,7 @@ pub mod plan;
 pub mod planner;
 pub mod units;
 
+pub use frame::{Frame, FramedScenario};
 pub use geometry::Vec2;
 pub use model::{
     EscapeStrategy, Goal, PlannerConfig, RepulsionFrom, Scenario, Ship, ValidationError, Vessel,
