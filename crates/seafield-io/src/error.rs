@@ -53,6 +53,7 @@ impl ScenarioError {
         match &self.inner.kind {
             K::WrongType { path, .. }
             | K::WrongLength { path, .. }
+            | K::MixedPosition { path }
             | K::MissingKey { path }
             | K::KeyNotForKind { path, .. }
             | K::UnknownName { path, .. } => Some(path),
@@ -169,6 +170,12 @@ pub enum ScenarioErrorKind {
         path: String,
         /// How many components it has.
         found: usize,
+    },
+    /// A position written both as `[x, y]` and as `{ lat, lon }` (`{ x = .., lat = .. }`).
+    #[error("{path}: a position is either [x, y] (Nm) or {{ lat, lon }} (degrees), not both")]
+    MixedPosition {
+        /// Path of the position, e.g. `ship.position`.
+        path: String,
     },
     /// A name that is not one of the choices (an escape strategy, an obstacle kind).
     #[error("{path} = {}: unknown {what}{}; expected one of {}", quote(value), did_you_mean(*suggestion), list(expected))]

@@ -39,7 +39,14 @@
 //! course = 180.0
 //! speed = 12.0
 //! radius = 0.1                        # optional, default 0
+//! [frame]                             # optional: a geographic scenario
+//! origin = { lat = 60.0, lon = 4.5 }  # WGS84 degrees; then any position above may be
+//!                                     # { lat = .., lon = .. } as well as [x, y]
 //! ```
+//! With a `[frame]`, positions are projected about the origin (azimuthal equidistant,
+//! [`seafield::frame`]), must be within [`seafield::frame::MAX_RADIUS_NM`] of it, and the
+//! scenario to plan with has its keep-away lengths inflated by the projection's scale error
+//! ([`seafield::Frame::for_planning`]); [`read_scenario_file`] returns both.
 //! JSON has the same keys and nesting (`{"ship": {"position": [0, 0], ...}, "obstacles":
 //! [{"kind": "circle", ...}]}`); `null` is the same as an absent key where the key is
 //! optional, and refused where it is required (`ship.speed: expected a number, found
@@ -90,5 +97,8 @@ pub use csv::{ROUTE_CSV_HEADER, write_route_csv};
 pub use error::{ScenarioError, ScenarioErrorKind};
 pub use output::{OutputError, check_writable, write_atomic, write_file_atomic};
 pub use report::{EscapePoint, Report, ReportPoint, read_report, report_to_json, write_report};
-pub use scenario::{Format, parse_scenario, parse_scenario_bytes, read_scenario};
+pub use scenario::{
+    Format, ScenarioFile, parse_scenario, parse_scenario_bytes, parse_scenario_file,
+    parse_scenario_file_bytes, read_scenario, read_scenario_file,
+};
 pub use scenario_writer::{scenario_to_json, scenario_to_toml};

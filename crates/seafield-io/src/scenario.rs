@@ -3,12 +3,14 @@
 use std::fmt;
 use std::path::Path;
 
-use seafield::model::DEFAULT_GOAL_RADIUS_NM;
+use seafield::frame::{self as geo, MAX_RADIUS_NM};
+use seafield::model::{DEFAULT_GOAL_RADIUS_NM, fmt_num};
 use seafield::{
-    Circle, EscapeStrategy, Goal, Obstacle, PlannerConfig, Polygon, RepulsionFrom, Scenario, Ship,
-    ValidationError, Vec2, Vessel,
+    Circle, EscapeStrategy, Frame, FramedScenario, Goal, Obstacle, PlannerConfig, Polygon,
+    RepulsionFrom, Scenario, Ship, ValidationError, Vec2, Vessel,
 };
 use serde::Deserialize;
+use serde::de::{self, MapAccess, SeqAccess, Visitor};
 
 use crate::batched;
 use crate::error::{ScenarioError, ScenarioErrorKind as Kind};
@@ -52,6 +54,7 @@ impl fmt::Display for Format {
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawScenario {
     name: Option<String>,
+    frame: Option<RawFrame>,
     ship: Option<RawShip>,
     goal: Option<RawGoal>,
     planner: Option<RawPlanner>,
@@ -61,8 +64,56 @@ pub(crate) struct RawScenario {
 
 #[derive(Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
+pub(crate) struct RawFrame {
+    origin: Option<RawPoint>,
+}
+
+/// A position as written: `[x, y]` (Nm in the local plane) or `{ lat, lon }` (degrees).
+#[derive(Debug, PartialEq)]
+pub(crate) enum RawPoint {
+    Xy(Vec<f64>),
+    Geo { lat: Option<f64>, lon: Option<f64> },
+}
+
+impl<'de> Deserialize<'de> for RawPoint {
+    fn deserialize<D: serde::Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        struct V;
+        impl<'de> Visitor<'de> for V {
+            type Value = RawPoint;
+            fn expecting(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+                f.write_str("[x, y] or { lat, lon }")
+            }
+            fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<RawPoint, A::Error> {
+                let mut v = Vec::with_capacity(seq.size_hint().unwrap_or(2).min(8));
+                while let Some(x) = seq.next_element::<f64>()? {
+                    v.push(x);
+                }
+                Ok(RawPoint::Xy(v))
+            }
+            fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<RawPoint, A::Error> {
+                let (mut lat, mut lon) = (None, None);
+                while let Some(k) = map.next_key::<String>()? {
+                    let slot = match k.as_str() {
+                        "lat" => &mut lat,
+                        "lon" => &mut lon,
+                        _ => return Err(de::Error::unknown_field(&k, &["lat", "lon"])),
+                    };
+                    if slot.is_some() {
+                        return Err(de::Error::custom(format!("duplicate key '{k}'")));
+                    }
+                    *slot = map.next_value::<Option<f64>>()?;
+                }
+                Ok(RawPoint::Geo { lat, lon })
+            }
+        }
+        d.deserialize_any(V)
+    }
+}
+
+#[derive(Debug, PartialEq, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub(crate) struct RawShip {
-    position: Option<Vec<f64>>,
+    position: Option<RawPoint>,
     course: Option<f64>,
     speed: Option<f64>,
     max_turn_rate: Option<f64>,
@@ -71,7 +122,7 @@ pub(crate) struct RawShip {
 #[derive(Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawGoal {
-    position: Option<Vec<f64>>,
+    position: Option<RawPoint>,
     radius: Option<f64>,
 }
 
@@ -95,28 +146,54 @@ pub(crate) struct RawPlanner {
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawObstacle {
     kind: Option<String>,
-    center: Option<Vec<f64>>,
+    center: Option<RawPoint>,
     radius: Option<f64>,
-    vertices: Option<Vec<Vec<f64>>>,
+    vertices: Option<Vec<RawPoint>>,
 }
 
 #[derive(Debug, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawVessel {
-    position: Option<Vec<f64>>,
+    position: Option<RawPoint>,
     course: Option<f64>,
     speed: Option<f64>,
     radius: Option<f64>,
 }
 
-/// Parses a scenario from text and validates it.
+/// A scenario file as read: what to plan with, and its geographic frame when it has one.
+///
+/// # Units
+/// Nm in the local plane, degrees for latitudes and longitudes.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ScenarioFile {
+    /// What to plan with. For a file with a `[frame]`, the same as `framed.planned`: the
+    /// safety distance, circle and vessel radii and detection range are multiplied by
+    /// `1 + scale_error` ([`Frame::for_planning`]) so that the route keeps the written
+    /// safety distance on the Earth.
+    pub scenario: Scenario,
+    /// The frame and the scenario as written, for a file with a `[frame]`.
+    pub framed: Option<FramedScenario>,
+}
+
+/// Parses a scenario from text and validates it. For a file with a `[frame]`, this is the
+/// scenario to plan with ([`ScenarioFile::scenario`]); [`parse_scenario_file`] also gives
+/// the frame.
 ///
 /// # Errors
 /// Empty or binary text, a syntax error, an unknown key, a value of the wrong type, a
-/// missing table or key, a position without two components, or a value that
-/// [`Scenario::validate`] refuses (NaN and infinities included). The error has no file name;
-/// [`read_scenario`] adds it.
+/// missing table or key, a position without two components, a latitude or longitude out of
+/// range or without a `[frame]`, a position farther than [`MAX_RADIUS_NM`] from the
+/// frame's origin, or a value that [`Scenario::validate`] refuses (NaN and infinities
+/// included). The error has no file name; [`read_scenario`] adds it.
 pub fn parse_scenario(text: &str, format: Format) -> Result<Scenario, ScenarioError> {
+    parse_scenario_file(text, format).map(|f| f.scenario)
+}
+
+/// Parses a scenario from text and validates it, with its frame when it has one.
+///
+/// # Errors
+/// As [`parse_scenario`].
+pub fn parse_scenario_file(text: &str, format: Format) -> Result<ScenarioFile, ScenarioError> {
     parse(text, format).map_err(ScenarioError::new)
 }
 
@@ -126,8 +203,19 @@ pub fn parse_scenario(text: &str, format: Format) -> Result<Scenario, ScenarioEr
 /// # Errors
 /// As [`parse_scenario`], and binary data or text that is not UTF-8.
 pub fn parse_scenario_bytes(bytes: &[u8], format: Format) -> Result<Scenario, ScenarioError> {
+    parse_scenario_file_bytes(bytes, format).map(|f| f.scenario)
+}
+
+/// As [`parse_scenario_bytes`], with the frame when the scenario has one.
+///
+/// # Errors
+/// As [`parse_scenario_bytes`].
+pub fn parse_scenario_file_bytes(
+    bytes: &[u8],
+    format: Format,
+) -> Result<ScenarioFile, ScenarioError> {
     let text = decode(bytes).map_err(ScenarioError::new)?;
-    parse_scenario(text, format)
+    parse_scenario_file(text, format)
 }
 
 /// Reads and validates a scenario file: JSON when the name ends in `.json`, TOML otherwise.
@@ -135,9 +223,17 @@ pub fn parse_scenario_bytes(bytes: &[u8], format: Format) -> Result<Scenario, Sc
 /// # Errors
 /// As [`parse_scenario_bytes`], and a file that cannot be read; every error names the file.
 pub fn read_scenario(path: &Path) -> Result<Scenario, ScenarioError> {
+    read_scenario_file(path).map(|f| f.scenario)
+}
+
+/// As [`read_scenario`], with the frame when the scenario has one.
+///
+/// # Errors
+/// As [`read_scenario`].
+pub fn read_scenario_file(path: &Path) -> Result<ScenarioFile, ScenarioError> {
     let bytes = std::fs::read(path)
         .map_err(|error| ScenarioError::new(Kind::Read { error }).with_path(path))?;
-    parse_scenario_bytes(&bytes, Format::from_path(path)).map_err(|e| e.with_path(path))
+    parse_scenario_file_bytes(&bytes, Format::from_path(path)).map_err(|e| e.with_path(path))
 }
 
 /// The text of a file, or why it is not text.
@@ -168,7 +264,7 @@ fn decode(bytes: &[u8]) -> Result<&str, Kind> {
     }
 }
 
-fn parse(text: &str, format: Format) -> Result<Scenario, Kind> {
+fn parse(text: &str, format: Format) -> Result<ScenarioFile, Kind> {
     let text = text.strip_prefix('\u{feff}').unwrap_or(text);
     if text.contains('\0') {
         return Err(Kind::Binary);
@@ -285,7 +381,7 @@ fn required<T>(v: Option<T>, path: impl FnOnce() -> String) -> Result<T, Kind> {
     v.ok_or_else(|| Kind::MissingKey { path: path() })
 }
 
-fn point(v: &[f64], path: impl FnOnce() -> String) -> Result<Vec2, Kind> {
+fn point(v: &[f64], path: impl Fn() -> String) -> Result<Vec2, Kind> {
     match *v {
         [x, y] => Ok(Vec2::new(x, y)),
         _ => Err(Kind::WrongLength {
@@ -318,13 +414,105 @@ fn unknown_name(value: &str, path: &str, what: &'static str, names: Vec<&'static
     }
 }
 
-fn build(raw: RawScenario, format: Format) -> Result<Scenario, Kind> {
+/// How positions are read: in the plane only, or in a frame.
+#[derive(Clone, Copy)]
+struct Positions {
+    frame: Option<Frame>,
+    format: Format,
+}
+
+impl Positions {
+    /// The local position of `raw`, the value at `path`.
+    fn read(&self, raw: &RawPoint, path: impl Fn() -> String) -> Result<Vec2, Kind> {
+        let p = match raw {
+            RawPoint::Xy(v) => point(v, &path)?,
+            RawPoint::Geo { lat, lon } => {
+                let Some(frame) = self.frame else {
+                    let needs = match self.format {
+                        Format::Toml => "needs a [frame] with an origin",
+                        Format::Json => "needs a \"frame\" object with an origin",
+                    };
+                    return Err(Kind::Invalid(ValidationError {
+                        field: path(),
+                        value: self.show(*lat, *lon),
+                        problem: format!(
+                            "a latitude/longitude position {needs} (frame.origin = {{ lat, lon }})"
+                        ),
+                    }));
+                };
+                let lat = required(*lat, || format!("{}.lat", path()))?;
+                let lon = required(*lon, || format!("{}.lon", path()))?;
+                geo::check_lat(&format!("{}.lat", path()), lat).map_err(Kind::Invalid)?;
+                geo::check_lon(&format!("{}.lon", path()), lon).map_err(Kind::Invalid)?;
+                frame.to_local(lat, lon)
+            }
+        };
+        if self.frame.is_some() {
+            let r = p.x.hypot(p.y);
+            if r.is_finite() && r > MAX_RADIUS_NM {
+                return Err(Kind::Invalid(ValidationError {
+                    field: path(),
+                    value: self.show_raw(raw),
+                    problem: format!(
+                        "{} Nm from the frame's origin; at most {} Nm",
+                        fmt_num((r * 10.0).round() / 10.0),
+                        fmt_num(MAX_RADIUS_NM)
+                    ),
+                }));
+            }
+        }
+        Ok(p)
+    }
+
+    fn show(&self, lat: Option<f64>, lon: Option<f64>) -> String {
+        let n = |v: Option<f64>| v.map_or_else(|| "?".to_owned(), fmt_num);
+        match self.format {
+            Format::Toml => format!("{{ lat = {}, lon = {} }}", n(lat), n(lon)),
+            Format::Json => format!("{{\"lat\": {}, \"lon\": {}}}", n(lat), n(lon)),
+        }
+    }
+
+    fn show_raw(&self, raw: &RawPoint) -> String {
+        match raw {
+            RawPoint::Xy(v) => {
+                let v: Vec<String> = v.iter().map(|&x| fmt_num(x)).collect();
+                format!("[{}]", v.join(", "))
+            }
+            RawPoint::Geo { lat, lon } => self.show(*lat, *lon),
+        }
+    }
+}
+
+fn build_frame(raw: Option<RawFrame>, format: Format) -> Result<Option<Frame>, Kind> {
+    let Some(f) = raw else { return Ok(None) };
+    let origin = required(f.origin, || "frame.origin".into())?;
+    match origin {
+        RawPoint::Geo { lat, lon } => {
+            let lat = required(lat, || "frame.origin.lat".into())?;
+            let lon = required(lon, || "frame.origin.lon".into())?;
+            Frame::new(lat, lon).map(Some).map_err(Kind::Invalid)
+        }
+        xy @ RawPoint::Xy(_) => Err(Kind::Invalid(ValidationError {
+            field: "frame.origin".into(),
+            value: Positions {
+                frame: None,
+                format,
+            }
+            .show_raw(&xy),
+            problem: "must be a latitude and longitude, { lat = .., lon = .. } (degrees)".into(),
+        })),
+    }
+}
+
+fn build(raw: RawScenario, format: Format) -> Result<ScenarioFile, Kind> {
+    let frame = build_frame(raw.frame, format)?;
+    let at = Positions { frame, format };
     let s = raw.ship.ok_or(Kind::MissingTable {
         name: "ship",
         format,
     })?;
     let ship = Ship {
-        position: point(&required(s.position, || "ship.position".into())?, || {
+        position: at.read(&required(s.position, || "ship.position".into())?, || {
             "ship.position".into()
         })?,
         course_deg: required(s.course, || "ship.course".into())?,
@@ -336,7 +524,7 @@ fn build(raw: RawScenario, format: Format) -> Result<Scenario, Kind> {
         format,
     })?;
     let goal = Goal {
-        position: point(&required(g.position, || "goal.position".into())?, || {
+        position: at.read(&required(g.position, || "goal.position".into())?, || {
             "goal.position".into()
         })?,
         radius_nm: g.radius.unwrap_or(DEFAULT_GOAL_RADIUS_NM),
@@ -347,7 +535,7 @@ fn build(raw: RawScenario, format: Format) -> Result<Scenario, Kind> {
         .unwrap_or_default()
         .into_iter()
         .enumerate()
-        .map(|(i, o)| build_obstacle(i, o))
+        .map(|(i, o)| build_obstacle(i, o, &at))
         .collect::<Result<Vec<_>, _>>()?;
     let vessels = raw
         .vessels
@@ -357,7 +545,7 @@ fn build(raw: RawScenario, format: Format) -> Result<Scenario, Kind> {
         .map(|(i, v)| {
             let p = |k: &str| format!("vessels[{i}].{k}");
             Ok(Vessel {
-                position: point(&required(v.position, || p("position"))?, || p("position"))?,
+                position: at.read(&required(v.position, || p("position"))?, || p("position"))?,
                 course_deg: required(v.course, || p("course"))?,
                 speed_kn: required(v.speed, || p("speed"))?,
                 radius_nm: v.radius.unwrap_or(0.0),
@@ -372,8 +560,29 @@ fn build(raw: RawScenario, format: Format) -> Result<Scenario, Kind> {
         vessels,
         planner,
     };
+    // The values as written first, so that errors quote them; then, in a frame, what the
+    // planner will be given (the start and goal keep the inflated safety distance).
     scenario.validate().map_err(Kind::Invalid)?;
-    Ok(scenario)
+    let Some(frame) = frame else {
+        return Ok(ScenarioFile {
+            scenario,
+            framed: None,
+        });
+    };
+    let framed = frame.for_planning(scenario);
+    framed.planned.validate().map_err(|e| {
+        Kind::Invalid(ValidationError {
+            problem: format!(
+                "{} (with the frame's scale error, the safety distance is planned as {} Nm)",
+                e.problem, framed.planned.planner.safety_distance_nm
+            ),
+            ..e
+        })
+    })?;
+    Ok(ScenarioFile {
+        scenario: framed.planned.clone(),
+        framed: Some(framed),
+    })
 }
 
 fn build_planner(raw: Option<RawPlanner>) -> Result<PlannerConfig, Kind> {
@@ -425,7 +634,7 @@ fn build_planner(raw: Option<RawPlanner>) -> Result<PlannerConfig, Kind> {
     Ok(c)
 }
 
-fn build_obstacle(i: usize, o: RawObstacle) -> Result<Obstacle, Kind> {
+fn build_obstacle(i: usize, o: RawObstacle, at: &Positions) -> Result<Obstacle, Kind> {
     let p = |k: &str| format!("obstacles[{i}].{k}");
     let kind = required(o.kind, || p("kind"))?;
     let not_for = |key: &str, kind: &'static str, allowed: &[&'static str]| Kind::KeyNotForKind {
@@ -438,7 +647,7 @@ fn build_obstacle(i: usize, o: RawObstacle) -> Result<Obstacle, Kind> {
             if o.vertices.is_some() {
                 return Err(not_for("vertices", "circle", CIRCLE_KEYS));
             }
-            let center = point(&required(o.center, || p("center"))?, || p("center"))?;
+            let center = at.read(&required(o.center, || p("center"))?, || p("center"))?;
             let radius_nm = required(o.radius, || p("radius"))?;
             Ok(Obstacle::Circle(Circle { center, radius_nm }))
         }
@@ -452,7 +661,7 @@ fn build_obstacle(i: usize, o: RawObstacle) -> Result<Obstacle, Kind> {
             let vertices = required(o.vertices, || p("vertices"))?
                 .iter()
                 .enumerate()
-                .map(|(j, v)| point(v, || format!("obstacles[{i}].vertices[{j}]")))
+                .map(|(j, v)| at.read(v, || format!("obstacles[{i}].vertices[{j}]")))
                 .collect::<Result<Vec<_>, _>>()?;
             Ok(Obstacle::Polygon(Polygon::new(vertices)))
         }

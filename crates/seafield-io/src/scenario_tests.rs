@@ -1,7 +1,7 @@
 //! Tests of scenario parsing: every error path with its exact message.
 
 use super::*;
-use crate::schema::{GOAL, OBSTACLE, PLANNER, SHIP, TOP, VESSEL};
+use crate::schema::{FRAME, GEO_POINT, GOAL, OBSTACLE, PLANNER, SHIP, TOP, VESSEL};
 
 const GOOD: &str = "\
 [ship]
@@ -230,9 +230,12 @@ fn null_for_a_required_key_is_found_null_not_missing() {
 
 #[test]
 fn the_schema_and_the_raw_structs_agree() {
-    // Every key of the schema is accepted by the typed parse (FULL has them all)...
+    // Every key of the schema is accepted by the typed parse (FULL and its frame have them
+    // all)...
+    let full = format!("{FULL}[frame]\norigin = {{ lat = 0, lon = 0 }}\n");
     for (table, keys) in [
         ("", TOP),
+        ("frame", FRAME),
         ("ship", SHIP),
         ("goal", GOAL),
         ("planner", PLANNER),
@@ -241,15 +244,22 @@ fn the_schema_and_the_raw_structs_agree() {
     ] {
         for (k, _) in keys {
             let in_full = match table {
-                "" => FULL.contains(&format!("\n{k} =")) || FULL.contains(&format!("[{k}]")),
-                _ => FULL.contains(&format!("\n{k} =")),
+                "" => full.contains(&format!("\n{k} =")) || full.contains(&format!("[{k}]")),
+                _ => full.contains(&format!("\n{k} =")),
             };
             assert!(in_full, "FULL lacks {table}.{k}");
         }
     }
-    // ...and the walk finds nothing wrong with FULL, so a type error after it is the one
+    for (k, _) in GEO_POINT {
+        assert!(
+            full.contains(&format!(" {k} = ")),
+            "FULL lacks a position's {k}"
+        );
+    }
+    // ...and the walk finds nothing wrong with it, so a type error after it is the one
     // reported.
-    let v: toml::Table = toml::from_str(FULL).unwrap();
+    assert!(parse_scenario(&full, Format::Toml).is_ok());
+    let v: toml::Table = toml::from_str(&full).unwrap();
     assert!(schema::find_problem(&Node::from(v), Format::Toml).is_none());
     let bad = format!("{FULL}[[vessels]]\nposition = [0, 1]\ncourse = 0\nspeed = \"slow\"\n");
     assert_eq!(
@@ -341,7 +351,7 @@ fn unknown_keys_suggest_the_nearest() {
     );
     assert_eq!(
         toml_err("zzz = 1\n"),
-        "unknown key 'zzz' in the top level (known keys: name, ship, goal, planner, obstacles, vessels)"
+        "unknown key 'zzz' in the top level (known keys: name, ship, goal, planner, obstacles, vessels, frame)"
     );
     assert_eq!(
         toml_err(&replaced("speed = 10", "speed_kn = 10")),
@@ -353,7 +363,7 @@ fn unknown_keys_suggest_the_nearest() {
     );
     assert_eq!(
         toml_err("\"a\\nb\" = 1\n"),
-        "unknown key 'a\\nb' in the top level (known keys: name, ship, goal, planner, obstacles, vessels)"
+        "unknown key 'a\\nb' in the top level (known keys: name, ship, goal, planner, obstacles, vessels, frame)"
     );
     assert_eq!(
         json_err(r#"{"ship": {"position": [0, 0], "course": 0, "speed": 1}, "gaol": {}}"#),
@@ -850,5 +860,249 @@ fn large_documents_parse_in_linear_time() {
             "obstacles[{}].radius_x: unknown key (did you mean 'radius'?)",
             n - 1
         )
+    );
+}
+
+/// A geographic scenario off the Norwegian coast: positions in latitude and longitude, one
+/// polygon vertex in the plane.
+const GEO: &str = r#"
+[frame]
+origin = { lat = 60.0, lon = 4.5 }
+[ship]
+position = { lat = 60.0, lon = 4.5 }
+course = 0
+speed = 10
+[goal]
+position = { lat = 60.2, lon = 4.5 }
+[[obstacles]]
+kind = "circle"
+center = { lat = 60.1, lon = 4.52 }
+radius = 0.5
+[[obstacles]]
+kind = "polygon"
+vertices = [{ lat = 60.05, lon = 4.3 }, [-6.5, 3.5], { lat = 60.06, lon = 4.28 }]
+[[vessels]]
+position = { lat = 60.3, lon = 4.6 }
+course = 180
+speed = 12
+radius = 0.1
+"#;
+
+const GEO_JSON: &str = r#"{
+  "frame": {"origin": {"lat": 60.0, "lon": 4.5}},
+  "ship": {"position": {"lat": 60.0, "lon": 4.5}, "course": 0, "speed": 10},
+  "goal": {"position": {"lat": 60.2, "lon": 4.5}},
+  "obstacles": [
+    {"kind": "circle", "center": {"lat": 60.1, "lon": 4.52}, "radius": 0.5},
+    {"kind": "polygon", "vertices": [{"lat": 60.05, "lon": 4.3}, [-6.5, 3.5], {"lat": 60.06, "lon": 4.28}]}
+  ],
+  "vessels": [{"position": {"lat": 60.3, "lon": 4.6}, "course": 180, "speed": 12, "radius": 0.1}]
+}"#;
+
+fn geo_with(from: &str, to: &str) -> String {
+    assert!(GEO.contains(from), "{from}");
+    GEO.replacen(from, to, 1)
+}
+
+#[test]
+fn latitude_longitude_positions_are_projected_in_the_frame() {
+    let file = parse_scenario_file(GEO, Format::Toml).unwrap();
+    let framed = file.framed.as_ref().expect("a frame");
+    let f = framed.frame;
+    assert_eq!((f.origin_lat_deg, f.origin_lon_deg), (60.0, 4.5));
+    let s = &framed.earth;
+    assert_eq!(s.ship.position, Vec2::new(0.0, 0.0));
+    let goal = s.goal.position;
+    assert!(goal.x.abs() < 1e-9, "{goal:?}");
+    // 0.2° of latitude at 60° N is 12.03 Nm.
+    assert!((goal.y - 12.03).abs() < 0.01, "{goal:?}");
+    assert_eq!(goal, f.to_local(60.2, 4.5));
+    let Obstacle::Circle(c) = &s.obstacles[0] else {
+        panic!()
+    };
+    assert_eq!(c.center, f.to_local(60.1, 4.52));
+    assert_eq!(c.radius_nm, 0.5);
+    let Obstacle::Polygon(poly) = &s.obstacles[1] else {
+        panic!()
+    };
+    assert!(poly.vertices().contains(&Vec2::new(-6.5, 3.5)));
+    assert!(poly.vertices().contains(&f.to_local(60.05, 4.3)));
+    assert_eq!(s.vessels[0].position, f.to_local(60.3, 4.6));
+    // Planned with the keep-away lengths inflated by the scale error over the extent.
+    let k = 1.0 + framed.scale_error;
+    assert!(framed.scale_error > 0.0 && framed.scale_error < 1e-5);
+    assert_eq!(file.scenario, framed.planned);
+    assert_eq!(file.scenario.planner.safety_distance_nm, k);
+    let Obstacle::Circle(pc) = &file.scenario.obstacles[0] else {
+        panic!()
+    };
+    assert_eq!(pc.radius_nm, 0.5 * k);
+    assert_eq!(s.planner.safety_distance_nm, 1.0);
+    // JSON reads the same.
+    assert_eq!(parse_scenario_file(GEO_JSON, Format::Json).unwrap(), file);
+    // A planar file has no frame, and reads as before.
+    assert!(
+        parse_scenario_file(GOOD, Format::Toml)
+            .unwrap()
+            .framed
+            .is_none()
+    );
+}
+
+#[test]
+fn bad_latitudes_and_longitudes_are_one_line_errors_naming_the_field() {
+    let cases = [
+        (
+            geo_with(
+                "position = { lat = 60.0, lon = 4.5 }",
+                "position = { lat = 91, lon = 4.5 }",
+            ),
+            "ship.position.lat = 91: a latitude must be within [-90, 90] degrees",
+        ),
+        (
+            geo_with(
+                "center = { lat = 60.1, lon = 4.52 }",
+                "center = { lat = 60.1, lon = 181 }",
+            ),
+            "obstacles[0].center.lon = 181: a longitude must be within [-180, 180] degrees",
+        ),
+        (
+            geo_with("{ lat = 60.06, lon = 4.28 }", "{ lat = -90.5, lon = 4.28 }"),
+            "obstacles[1].vertices[2].lat = -90.5: a latitude must be within [-90, 90] degrees",
+        ),
+        (
+            geo_with(
+                "origin = { lat = 60.0, lon = 4.5 }",
+                "origin = { lat = 60.0, lon = -200 }",
+            ),
+            "frame.origin.lon = -200: a longitude must be within [-180, 180] degrees",
+        ),
+        (
+            geo_with("origin = { lat = 60.0, lon = 4.5 }", "origin = [0, 0]"),
+            "frame.origin = [0, 0]: must be a latitude and longitude, { lat = .., lon = .. } (degrees)",
+        ),
+        (
+            geo_with(
+                "origin = { lat = 60.0, lon = 4.5 }",
+                "origin = { lat = 60.0 }",
+            ),
+            "frame.origin.lon: required key is missing",
+        ),
+        (
+            geo_with(
+                "origin = { lat = 60.0, lon = 4.5 }",
+                "orign = { lat = 60.0, lon = 4.5 }",
+            ),
+            "frame.orign: unknown key (did you mean 'origin'?)",
+        ),
+        (
+            geo_with(
+                "[ship]\nposition = { lat = 60.0, lon = 4.5 }",
+                "[ship]\nposition = { lat = 60.0 }",
+            ),
+            "ship.position.lon: required key is missing",
+        ),
+        (
+            geo_with(
+                "position = { lat = 60.0, lon = 4.5 }",
+                "position = { lat = 60.0, long = 4.5 }",
+            ),
+            "ship.position.long: unknown key (did you mean 'lon'?)",
+        ),
+        (
+            geo_with(
+                "position = { lat = 60.0, lon = 4.5 }",
+                "position = { lat = \"60N\", lon = 4.5 }",
+            ),
+            "ship.position.lat: expected a number, found a string \"60N\"",
+        ),
+        (
+            geo_with(
+                "position = { lat = 60.0, lon = 4.5 }",
+                "position = { x = 0, lat = 60.0, lon = 4.5 }",
+            ),
+            "ship.position: a position is either [x, y] (Nm) or { lat, lon } (degrees), not both",
+        ),
+        (
+            geo_with(
+                "position = { lat = 60.0, lon = 4.5 }",
+                "position = [0, 0]\nlat = 60.0",
+            ),
+            "ship.lat: unknown key (known keys: position, course, speed, max_turn_rate)",
+        ),
+        (
+            geo_with(
+                "position = { lat = 60.2, lon = 4.5 }",
+                "position = { lat = 80, lon = 4.5 }",
+            ),
+            "goal.position = { lat = 80, lon = 4.5 }: 1204.7 Nm from the frame's origin; at most 1000 Nm",
+        ),
+        (
+            geo_with(
+                "position = { lat = 60.2, lon = 4.5 }",
+                "position = [0, 1500]",
+            ),
+            "goal.position = [0, 1500]: 1500 Nm from the frame's origin; at most 1000 Nm",
+        ),
+        (
+            GEO.replace("[frame]\norigin = { lat = 60.0, lon = 4.5 }\n", ""),
+            "ship.position = { lat = 60, lon = 4.5 }: a latitude/longitude position needs a [frame] with an origin (frame.origin = { lat, lon })",
+        ),
+    ];
+    for (text, want) in cases {
+        assert_eq!(toml_err(&text), want);
+    }
+    // JSON names the same fields.
+    let json = |from: &str, to: &str| {
+        assert!(GEO_JSON.contains(from), "{from}");
+        json_err(&GEO_JSON.replacen(from, to, 1))
+    };
+    assert_eq!(
+        json(
+            r#""lat": 60.0, "lon": 4.5}, "course""#,
+            r#""lat": 91, "lon": 4.5}, "course""#
+        ),
+        "ship.position.lat = 91: a latitude must be within [-90, 90] degrees"
+    );
+    assert_eq!(
+        json(r#""lon": 4.52}"#, r#""lon": 181}"#),
+        "obstacles[0].center.lon = 181: a longitude must be within [-180, 180] degrees"
+    );
+    assert_eq!(
+        json(
+            r#"{"lat": 60.06, "lon": 4.28}"#,
+            r#"{"lat": 60.06, "lon": 4.28, "y": 1}"#
+        ),
+        "obstacles[1].vertices[2]: a position is either [x, y] (Nm) or { lat, lon } (degrees), not both"
+    );
+    assert_eq!(
+        json(r#""frame": {"origin": {"lat": 60.0, "lon": 4.5}},"#, ""),
+        "ship.position = {\"lat\": 60, \"lon\": 4.5}: a latitude/longitude position needs a \"frame\" object with an origin (frame.origin = { lat, lon })"
+    );
+    assert_eq!(
+        json(r#""lat": 60.2, "lon": 4.5"#, r#""lat": 60.2, "lon": null"#),
+        "goal.position.lon: required key is missing"
+    );
+}
+
+#[test]
+fn the_start_keeps_the_inflated_safety_distance() {
+    // 1 Nm (as written) east of a circle's edge is not enough once inflated.
+    let text = "[frame]\norigin = { lat = 60, lon = 4.5 }\n[ship]\nposition = [0, 0]\ncourse = 0\n\
+                speed = 10\n[goal]\nposition = [0, 12]\n[[obstacles]]\nkind = \"circle\"\n\
+                center = [-1.5, 0]\nradius = 0.5\n";
+    let m = toml_err(text);
+    assert!(
+        m.contains("with the frame's scale error, the safety distance is planned as 1.00000"),
+        "{m}"
+    );
+    assert!(!m.contains('\n'));
+    // Without the frame it is exactly enough.
+    assert!(
+        parse_scenario(
+            &text.replace("[frame]\norigin = { lat = 60, lon = 4.5 }\n", ""),
+            Format::Toml
+        )
+        .is_ok()
     );
 }

@@ -75,7 +75,8 @@ pub(crate) enum Ty {
     Text,
     /// `true` or `false`.
     Bool,
-    /// An array of numbers (the length is checked when the scenario is built).
+    /// An array of numbers (the length is checked when the scenario is built), or a table
+    /// of `lat` and `lon`.
     Point,
     /// An array of points.
     Points,
@@ -85,6 +86,10 @@ pub(crate) enum Ty {
     Tables(&'static [(&'static str, Ty)]),
 }
 
+/// Keys of a `{ lat, lon }` position.
+pub(crate) const GEO_POINT: &[(&str, Ty)] = &[("lat", Ty::Number), ("lon", Ty::Number)];
+/// Keys of `[frame]`.
+pub(crate) const FRAME: &[(&str, Ty)] = &[("origin", Ty::Point)];
 /// Keys of `[ship]`.
 pub(crate) const SHIP: &[(&str, Ty)] = &[
     ("position", Ty::Point),
@@ -134,6 +139,7 @@ pub(crate) const TOP: &[(&str, Ty)] = &[
     ("planner", Ty::Table(PLANNER)),
     ("obstacles", Ty::Tables(OBSTACLE)),
     ("vessels", Ty::Tables(VESSEL)),
+    ("frame", Ty::Table(FRAME)),
 ];
 
 /// The first key or value of `root` that does not fit the format, if any.
@@ -208,6 +214,13 @@ fn check(path: String, node: &Node, ty: Ty, format: Format) -> Option<ScenarioEr
             }))
         }
         (Ty::Count, Node::Int(_)) | (Ty::Text, Node::Str(_)) | (Ty::Bool, Node::Bool(_)) => None,
+        (Ty::Point, Node::Table(entries)) => {
+            let has = |k: &str| entries.iter().any(|(n, _)| n == k);
+            if (has("x") || has("y")) && (has("lat") || has("lon")) {
+                return Some(ScenarioErrorKind::MixedPosition { path });
+            }
+            check_table(&path, entries, GEO_POINT, format)
+        }
         (Ty::Point, Node::Array(items)) => items
             .iter()
             .enumerate()
