@@ -93,10 +93,13 @@ mod scenario_writer;
 mod schema;
 mod text;
 
-pub use csv::{ROUTE_CSV_HEADER, write_route_csv};
+pub use csv::{ROUTE_CSV_GEO_HEADER, ROUTE_CSV_HEADER, write_route_csv, write_route_csv_in_frame};
 pub use error::{ScenarioError, ScenarioErrorKind};
 pub use output::{OutputError, check_writable, write_atomic, write_file_atomic};
-pub use report::{EscapePoint, Report, ReportPoint, read_report, report_to_json, write_report};
+pub use report::{
+    EscapePoint, GeoPoint, PROJECTION, Report, ReportFrame, ReportPoint, read_report,
+    report_to_json, write_report,
+};
 pub use scenario::{
     Format, ScenarioFile, parse_scenario, parse_scenario_bytes, parse_scenario_file,
     parse_scenario_file_bytes, read_scenario, read_scenario_file,

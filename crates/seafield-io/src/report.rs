@@ -3,7 +3,7 @@
 use std::io::{self, Read, Write};
 
 use seafield::metrics::RouteMetrics;
-use seafield::{Plan, Scenario};
+use seafield::{FramedScenario, Plan, Scenario};
 use serde::{Deserialize, Serialize};
 
 /// Everything a plan produced, as written to the JSON report. Nothing is rounded.
@@ -39,12 +39,51 @@ pub struct Report {
     /// (`path_length_nm` + distance left to the goal) / `shortest_safe_length_nm`, for a
     /// reached goal ([`seafield::metrics::length_ratio`]).
     pub length_ratio: Option<f64>,
-    /// The safety distance the route had to keep, Nm.
+    /// The safety distance the route had to keep, Nm (on the Earth, as written, for a
+    /// scenario with a frame).
     pub safety_distance_nm: f64,
     /// The goal radius d1, Nm.
     pub goal_radius_nm: f64,
+    /// The geographic frame, for a scenario that has one; absent otherwise.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub frame: Option<ReportFrame>,
     /// The route.
     pub points: Vec<ReportPoint>,
+}
+
+/// The geographic frame of a report, and what planning in its plane took.
+///
+/// # Units
+/// Degrees, Nm; `scale_error` is a ratio.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct ReportFrame {
+    /// The origin (WGS84).
+    pub origin: GeoPoint,
+    /// `azimuthal-equidistant-wgs84`: x, y are the geodesic distance and azimuth from the
+    /// origin ([`seafield::frame`]).
+    pub projection: String,
+    /// The radius about the origin within which clearances were kept
+    /// ([`seafield::frame::keep_away_extent_nm`]), Nm.
+    pub extent_nm: f64,
+    /// The projection's largest scale error within `extent_nm`
+    /// ([`seafield::Frame::max_scale_error`]).
+    pub scale_error: f64,
+    /// The safety distance the planner kept in the plane, `safety_distance_nm × (1 +
+    /// scale_error)`, Nm; circle radii were inflated alike. `min_clearance_nm` is measured
+    /// in the plane against the inflated obstacles.
+    pub planned_safety_distance_nm: f64,
+}
+
+/// A latitude and longitude.
+///
+/// # Units
+/// Degrees (WGS84).
+#[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
+pub struct GeoPoint {
+    /// Latitude, degrees north.
+    pub lat: f64,
+    /// Longitude, degrees east, in `[-180, 180)`.
+    pub lon: f64,
 }
 
 /// One escape from a stall.
@@ -58,6 +97,12 @@ pub struct EscapePoint {
     pub y: f64,
     /// The escape strategy's name (`guide`, `wall-follow`, `random`, `none`).
     pub strategy: String,
+    /// Latitude, degrees north, for a scenario with a frame.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lat: Option<f64>,
+    /// Longitude, degrees east, for a scenario with a frame.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lon: Option<f64>,
 }
 
 /// One point of the route.
@@ -71,6 +116,12 @@ pub struct ReportPoint {
     pub y: f64,
     /// Course steered to reach this point, degrees true.
     pub course: f64,
+    /// Latitude, degrees north, for a scenario with a frame.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lat: Option<f64>,
+    /// Longitude, degrees east, in `[-180, 180)`, for a scenario with a frame.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub lon: Option<f64>,
 }
 
 impl Report {
@@ -97,6 +148,8 @@ impl Report {
                     x: e.position.x,
                     y: e.position.y,
                     strategy: e.strategy.name().to_owned(),
+                    lat: None,
+                    lon: None,
                 })
                 .collect(),
             shortest_safe_length_nm: shortest,
@@ -111,11 +164,45 @@ impl Report {
                     x: p.position.x,
                     y: p.position.y,
                     course: p.course_deg,
+                    lat: None,
+                    lon: None,
                 })
                 .collect(),
+            frame: None,
         }
     }
+
+    /// The same report for a scenario read in a frame (`framed`, whose `planned` scenario
+    /// was planned): every point gets its latitude and longitude, the report gets the
+    /// frame, and `safety_distance_nm` is the one written in the file, kept on the Earth.
+    pub fn in_frame(mut self, framed: &FramedScenario) -> Report {
+        let f = framed.frame;
+        let geo = |x: f64, y: f64| f.to_geo(seafield::Vec2::new(x, y));
+        for p in &mut self.points {
+            let (lat, lon) = geo(p.x, p.y);
+            (p.lat, p.lon) = (Some(lat), Some(lon));
+        }
+        for e in &mut self.escape_points {
+            let (lat, lon) = geo(e.x, e.y);
+            (e.lat, e.lon) = (Some(lat), Some(lon));
+        }
+        self.safety_distance_nm = framed.earth.planner.safety_distance_nm;
+        self.frame = Some(ReportFrame {
+            origin: GeoPoint {
+                lat: f.origin_lat_deg,
+                lon: f.origin_lon_deg,
+            },
+            projection: PROJECTION.to_owned(),
+            extent_nm: framed.extent_nm,
+            scale_error: framed.scale_error,
+            planned_safety_distance_nm: framed.planned.planner.safety_distance_nm,
+        });
+        self
+    }
 }
+
+/// The name of the projection in [`ReportFrame::projection`].
+pub const PROJECTION: &str = "azimuthal-equidistant-wgs84";
 
 /// Writes `report` as pretty-printed JSON with a final newline.
 ///
@@ -231,5 +318,50 @@ mod tests {
         assert!(v["shortest_safe_length_nm"].is_null());
         assert!(v["length_ratio"].is_null());
         assert!(v["name"].is_null());
+    }
+
+    #[test]
+    fn in_a_frame_every_point_has_latitude_and_longitude_and_the_report_its_frame() {
+        let file = crate::parse_scenario_file(
+            "[frame]\norigin = { lat = -33.9, lon = 151.3 }\n[ship]\nposition = [0, 0]\n\
+             course = 0\nspeed = 12\n[goal]\nposition = { lat = -33.85, lon = 151.3 }\n\
+             [[obstacles]]\nkind = \"circle\"\ncenter = [3, 1]\nradius = 0.5\n",
+            crate::Format::Toml,
+        )
+        .unwrap();
+        let framed = file.framed.as_ref().unwrap();
+        let plan = seafield::plan(&file.scenario).unwrap();
+        let metrics = seafield::metrics::evaluate(&plan.points, &file.scenario.obstacles);
+        let planar = Report::new(&file.scenario, &plan, &metrics);
+        let report = planar.clone().in_frame(framed);
+        let v: serde_json::Value = serde_json::from_str(&report_to_json(&report)).unwrap();
+        assert_eq!(
+            v["frame"]["origin"],
+            serde_json::json!({"lat": -33.9, "lon": 151.3})
+        );
+        assert_eq!(v["frame"]["projection"], PROJECTION);
+        assert_eq!(v["frame"]["scale_error"], framed.scale_error);
+        assert_eq!(v["frame"]["extent_nm"], framed.extent_nm);
+        assert_eq!(v["safety_distance_nm"], 1.0);
+        assert!(v["frame"]["planned_safety_distance_nm"].as_f64().unwrap() > 1.0);
+        let points = v["points"].as_array().unwrap();
+        assert_eq!(points.len(), plan.points.len());
+        for (p, q) in points.iter().zip(&plan.points) {
+            let (lat, lon) = framed.frame.to_geo(q.position);
+            assert_eq!(
+                (p["lat"].as_f64(), p["lon"].as_f64()),
+                (Some(lat), Some(lon))
+            );
+        }
+        assert_eq!(points[0]["lat"], -33.9);
+        let last = points.last().unwrap();
+        assert!((last["lat"].as_f64().unwrap() + 33.85).abs() < 0.2 / 60.0);
+        assert_eq!(
+            read_report(report_to_json(&report).as_bytes()).unwrap(),
+            report
+        );
+        // Without the frame, no trace of one.
+        let json = report_to_json(&planar);
+        assert!(!json.contains("lat") && !json.contains("frame"), "{json}");
     }
 }
