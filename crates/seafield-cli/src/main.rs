@@ -14,9 +14,10 @@ use std::process::ExitCode;
 use anyhow::{Result, anyhow, bail};
 use clap::{Args, Parser, Subcommand};
 use seafield::metrics::{self, RouteMetrics};
-use seafield::{Plan, Scenario};
+use seafield::{FramedScenario, Plan, Scenario};
 use seafield_io::{
-    Report, check_writable, read_scenario, write_atomic, write_report, write_route_csv,
+    Report, check_writable, read_scenario_file, write_atomic, write_report, write_route_csv,
+    write_route_csv_in_frame,
 };
 
 use crate::plot::PlotFormat;
@@ -111,13 +112,21 @@ Scenario file (TOML; JSON with the same keys when the name ends in .json):
   course = 180.0
   speed = 12.0
   radius = 0.1
+  [frame]                            # optional: a geographic scenario (WGS84)
+  origin = { lat = 0.0, lon = 0.0 }  # degrees; then every position may also be written
+                                     # { lat = .., lon = .. }, within 1000 Nm of it; the
+                                     # plane is the azimuthal equidistant projection about
+                                     # the origin, and the safety distance and radii are
+                                     # planned × (1 + its scale error) to hold on the Earth
 
 Report (JSON, nothing rounded; s, Nm, degrees):
   name, status (reached, stuck, step_limit, unreachable), reason, steps, duration_s,
   path_length_nm, min_clearance_nm, min_clearance_obstacle (0-based index),
   max_course_change_deg, escapes, escape_points [{step, x, y, strategy}],
   shortest_safe_length_nm, length_ratio, safety_distance_nm, goal_radius_nm,
-  points [{t, x, y, course}]
+  points [{t, x, y, course}]; with a [frame], points and escape points also have lat,
+  lon (degrees) and frame {origin {lat, lon}, projection, extent_nm, scale_error,
+  planned_safety_distance_nm}; the CSV gets lat_deg, lon_deg columns
 Errors name the file, the key (e.g. obstacles[2].radius, 0-based) and the bad value.
 
 Output files (--output, --csv, --plot):
@@ -335,7 +344,11 @@ fn check_outputs(scenario: &Path, outputs: &[(&str, &Path)]) -> Result<()> {
 
 /// Runs `seafield plan`: the exit code of a plan, or an error for invalid input (exit 2).
 fn plan_command(args: &PlanArgs) -> Result<u8> {
-    let scenario = read_scenario(&args.scenario)?;
+    let read = read_scenario_file(&args.scenario)?;
+    // With a [frame], `scenario` is the planned one: keep-away lengths inflated by the
+    // projection's scale error, so that the route keeps the written safety distance on the
+    // Earth (seafield::Frame::for_planning).
+    let (scenario, framed) = (read.scenario, read.framed);
     let file = shown(&args.scenario);
     let plot_format = match &args.plot {
         Some(p) => Some(PlotFormat::from_path(p).map_err(|m| anyhow!("{}: {m}", shown(p)))?),
@@ -362,10 +375,16 @@ fn plan_command(args: &PlanArgs) -> Result<u8> {
     // The shortest safe path is the report's reference length.
     planner.fill_guide(&mut plan);
     let metrics = metrics::evaluate(&plan.points, &scenario.obstacles);
-    let report = Report::new(&scenario, &plan, &metrics);
+    let mut report = Report::new(&scenario, &plan, &metrics);
+    if let Some(f) = &framed {
+        report = report.in_frame(f);
+    }
     write_atomic(&args.output, |w| write_report(w, &report))?;
     if let Some(p) = &args.csv {
-        write_atomic(p, |w| write_route_csv(w, &plan.points))?;
+        write_atomic(p, |w| match &framed {
+            Some(f) => write_route_csv_in_frame(w, &plan.points, &f.frame),
+            None => write_route_csv(w, &plan.points),
+        })?;
     }
     if let (Some(p), Some(format)) = (&args.plot, plot_format) {
         let title = scenario.name.clone().or_else(|| {
@@ -377,9 +396,9 @@ fn plan_command(args: &PlanArgs) -> Result<u8> {
     }
 
     // The summary is for people; a closed stdout (`| head`) is not an error.
-    let _ = io::stdout()
-        .lock()
-        .write_all(summary(&file, &scenario, &plan, &metrics, &outputs).as_bytes());
+    let _ = io::stdout().lock().write_all(
+        summary(&file, &scenario, framed.as_ref(), &plan, &metrics, &outputs).as_bytes(),
+    );
     if plan.outcome.is_reached() {
         return Ok(EXIT_REACHED);
     }
@@ -414,6 +433,7 @@ fn duration(s: f64) -> String {
 fn summary(
     file: &str,
     scenario: &Scenario,
+    framed: Option<&FramedScenario>,
     plan: &Plan,
     m: &RouteMetrics,
     outputs: &[(&str, &Path)],
@@ -433,14 +453,27 @@ fn summary(
     if let Some(g) = plan.guide_length_nm().filter(|&g| g > 0.0) {
         s += &format!(" (shortest safe {g:.3} Nm)");
     }
+    let safety = framed.map_or(scenario.planner.safety_distance_nm, |f| {
+        f.earth.planner.safety_distance_nm
+    });
     match m.min_clearance {
         Some(c) => {
             s += &format!(
-                ", min clearance {:.3} Nm to obstacles[{}] (safety distance {} Nm)\n",
-                c.clearance_nm, c.obstacle, scenario.planner.safety_distance_nm
+                ", min clearance {:.3} Nm to obstacles[{}] (safety distance {safety} Nm)\n",
+                c.clearance_nm, c.obstacle
             )
         }
         None => s += ", no obstacles\n",
+    }
+    if let Some(f) = framed {
+        s += &format!(
+            "  frame {}, {}: scale error at most {:.2e} within {:.1} Nm; planned with a safety distance of {} Nm\n",
+            f.frame.origin_lat_deg,
+            f.frame.origin_lon_deg,
+            f.scale_error,
+            f.extent_nm,
+            f.planned.planner.safety_distance_nm
+        );
     }
     let files: Vec<String> = outputs.iter().map(|(_, p)| shown(p)).collect();
     s += &format!("  wrote {}\n", files.join(", "));
@@ -489,7 +522,13 @@ mod tests {
             .take_while(|l| !l.trim().is_empty())
             .map(|l| format!("{}\n", l.trim_start()))
             .collect();
-        let s = seafield_io::parse_scenario(&block, seafield_io::Format::Toml).unwrap();
+        let file = seafield_io::parse_scenario_file(&block, seafield_io::Format::Toml).unwrap();
+        // The block has a [frame]: its planner settings as written are the earth scenario's.
+        let s = &file
+            .framed
+            .as_ref()
+            .expect("the help shows a [frame]")
+            .earth;
         assert_eq!(
             s.planner,
             seafield::PlannerConfig::default(),

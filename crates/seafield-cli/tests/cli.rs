@@ -977,3 +977,167 @@ fn the_example_scenarios_are_valid() {
         );
     }
 }
+
+/// Latitude and longitude of a `{ lat, lon }` value of the example file.
+fn lat_lon(v: &toml::Value) -> (f64, f64) {
+    let n = |k: &str| {
+        let x = &v[k];
+        x.as_float()
+            .or_else(|| x.as_integer().map(|i| i as f64))
+            .unwrap()
+    };
+    (n("lat"), n("lon"))
+}
+
+#[test]
+fn the_geographic_example_keeps_the_safety_distance_on_the_earth() {
+    use geographiclib_rs::{DirectGeodesic, Geodesic, InverseGeodesic};
+    let example =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/geo/north-sea-shoals.toml");
+    let dir = tempfile::tempdir().unwrap();
+    let r = run_in(
+        dir.path(),
+        &[
+            OsStr::new("plan"),
+            example.as_os_str(),
+            OsStr::new("--output"),
+            OsStr::new("report.json"),
+            OsStr::new("--csv"),
+            OsStr::new("route.csv"),
+        ],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    assert!(
+        r.stdout.contains("frame 60.1, 4: scale error at most"),
+        "{}",
+        r.stdout
+    );
+    let report = read_json(&dir.path().join("report.json"));
+    assert_eq!(report["status"], "reached");
+    assert_eq!(
+        report["frame"]["origin"],
+        serde_json::json!({"lat": 60.1, "lon": 4.0})
+    );
+    assert_eq!(report["frame"]["projection"], "azimuthal-equidistant-wgs84");
+    let e = num(&report["frame"]["scale_error"]);
+    assert!(e > 0.0 && e < 1e-6, "scale error {e}");
+    assert_eq!(num(&report["safety_distance_nm"]), 0.5);
+    assert_eq!(
+        num(&report["frame"]["planned_safety_distance_nm"]),
+        0.5 * (1.0 + e)
+    );
+
+    // The scenario as written, read independently of seafield-io.
+    let file: toml::Table = toml::from_str(&fs::read_to_string(&example).unwrap()).unwrap();
+    let safety = file["planner"]["safety_distance"].as_float().unwrap();
+    let start = lat_lon(&file["ship"]["position"]);
+    let goal = lat_lon(&file["goal"]["position"]);
+    let shoals: Vec<((f64, f64), f64)> = file["obstacles"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|o| o["kind"].as_str() == Some("circle"))
+        .map(|o| (lat_lon(&o["center"]), o["radius"].as_float().unwrap()))
+        .collect();
+    assert_eq!(shoals.len(), 3);
+
+    let g = Geodesic::wgs84();
+    let nm = |a: (f64, f64), b: (f64, f64)| -> f64 {
+        let s: f64 = g.inverse(a.0, a.1, b.0, b.1);
+        s / 1852.0
+    };
+    let points: Vec<(f64, f64)> = report["points"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|p| (num(&p["lat"]), num(&p["lon"])))
+        .collect();
+    assert!(points.len() > 10);
+    assert!(nm(points[0], start) < 1e-9, "the route starts at the ship");
+    assert!(
+        nm(*points.last().unwrap(), goal) <= 0.2 + 1e-9,
+        "and ends at the goal"
+    );
+    let mut closest = f64::INFINITY;
+    for (i, &p) in points.iter().enumerate() {
+        for &(c, radius) in &shoals {
+            let d = nm(p, c);
+            assert!(
+                d >= safety + radius,
+                "point {i} {p:?}: {d} Nm from the centre {c:?}"
+            );
+            closest = closest.min(d - radius);
+        }
+    }
+    // Between the points too, along the geodesic of each leg (the plane's straight leg
+    // is within micrometres of it here).
+    for w in points.windows(2) {
+        let (s, azi, _, _): (f64, f64, f64, f64) = g.inverse(w[0].0, w[0].1, w[1].0, w[1].1);
+        for k in 1..4 {
+            let q: (f64, f64) = g.direct(w[0].0, w[0].1, azi, s * f64::from(k) / 4.0);
+            for &(c, radius) in &shoals {
+                assert!(nm(q, c) >= safety + radius - 1e-6, "{q:?}");
+            }
+        }
+    }
+    assert!(
+        closest < safety + 0.5,
+        "the route passes near a shoal: {closest}"
+    );
+
+    // The CSV has the same latitudes and longitudes.
+    let csv = fs::read_to_string(dir.path().join("route.csv")).unwrap();
+    let mut rows = csv.lines();
+    assert_eq!(
+        rows.next(),
+        Some("t_s,x_nm,y_nm,course_deg,lat_deg,lon_deg")
+    );
+    let rows: Vec<Vec<f64>> = rows
+        .map(|l| l.split(',').map(|c| c.parse().unwrap()).collect())
+        .collect();
+    assert_eq!(rows.len(), points.len());
+    for (row, p) in rows.iter().zip(&points) {
+        assert_eq!((row[4], row[5]), *p);
+    }
+}
+
+#[test]
+fn a_planar_report_has_no_latitudes_or_frame() {
+    let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), "open.toml", GOOD);
+    let r = run_in(
+        dir.path(),
+        &["plan", "open.toml", "-o", "report.json", "--csv", "r.csv"],
+    );
+    assert_eq!(r.code, 0, "{}", r.stderr);
+    let text = fs::read_to_string(dir.path().join("report.json")).unwrap();
+    assert!(
+        !text.contains("\"lat\"") && !text.contains("\"frame\""),
+        "{text}"
+    );
+    let csv = fs::read_to_string(dir.path().join("r.csv")).unwrap();
+    assert!(csv.starts_with("t_s,x_nm,y_nm,course_deg\n"));
+    assert!(!r.stdout.contains("frame"), "{}", r.stdout);
+}
+
+#[test]
+fn a_latitude_without_a_frame_is_refused_naming_the_field() {
+    let text = good_with("center = [3.0, 6.0]", "center = { lat = 60.1, lon = 4.0 }");
+    expect_invalid(
+        "nogeo.toml",
+        text.as_bytes(),
+        &[
+            "obstacles[0].center = { lat = 60.1, lon = 4 }",
+            "needs a [frame]",
+        ],
+    );
+    let text = format!(
+        "{}[frame]\norigin = {{ lat = 60, lon = 4 }}\n",
+        good_with("center = [3.0, 6.0]", "center = { lat = 91, lon = 4.0 }")
+    );
+    expect_invalid(
+        "badlat.toml",
+        text.as_bytes(),
+        &["obstacles[0].center.lat = 91", "[-90, 90]"],
+    );
+}
