@@ -1106,3 +1106,23 @@ fn the_start_keeps_the_inflated_safety_distance() {
         .is_ok()
     );
 }
+
+#[test]
+fn an_island_across_the_antimeridian_stays_one_polygon() {
+    // Fiji's longitude: vertices jump from 179.99 to -180 and on.
+    let text = "[frame]\norigin = { lat = -16.6, lon = 179.95 }\n[ship]\n\
+                position = { lat = -16.7, lon = 179.95 }\ncourse = 0\nspeed = 10\n[goal]\n\
+                position = { lat = -16.45, lon = 179.95 }\n[[obstacles]]\nkind = \"polygon\"\n\
+                vertices = [{ lat = -16.62, lon = 179.99 }, { lat = -16.62, lon = -180 }, \
+                { lat = -16.62, lon = -179.97 }, { lat = -16.58, lon = -179.97 }, \
+                { lat = -16.58, lon = 179.99 }]\n";
+    let file = parse_scenario_file(text, Format::Toml).unwrap();
+    let Obstacle::Polygon(p) = &file.scenario.obstacles[0] else {
+        panic!()
+    };
+    let xs: Vec<f64> = p.vertices().iter().map(|v| v.x).collect();
+    // 0.04° to 0.08° east of the origin: 2.3 to 4.6 Nm at 16.6° S, all on one side.
+    assert!(xs.iter().all(|&x| (2.0..5.0).contains(&x)), "{xs:?}");
+    let plan = seafield::plan(&file.scenario).unwrap();
+    assert!(plan.outcome.is_reached());
+}
