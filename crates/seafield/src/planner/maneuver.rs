@@ -106,7 +106,9 @@ pub(super) fn search(
         cum.push(cum.last().copied().unwrap_or(0.0) + w[0].distance(w[1]));
     }
     let total = *cum.last().unwrap_or(&0.0);
-    let wanted = (project(path, &cum, start).0 + params.progress_nm).min(total);
+    // Beyond the path's end only the goal itself ends the search: a point past the goal
+    // projects onto the end too.
+    let wanted = project(path, &cum, start).0 + params.progress_nm;
     let l = params.step_nm;
     let t = params.max_turn_deg;
     let hold = params.hold_steps.max(1);
@@ -142,7 +144,7 @@ pub(super) fn search(
     let mut expansions = 0;
     let done = |p: Vec2, c: f64, accept: &mut dyn FnMut(Vec2, f64) -> bool| {
         p.distance(goal) <= target.goal_radius_nm
-            || (project(path, &cum, p).0 >= wanted && accept(p, c))
+            || (wanted < total && project(path, &cum, p).0 >= wanted && accept(p, c))
     };
     while let Some(Open { node, .. }) = open.pop() {
         expansions += 1;
