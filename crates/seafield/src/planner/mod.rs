@@ -372,8 +372,9 @@ enum Mode {
         /// For a local guide: back to the field once this far from this point.
         leave: Option<(Vec2, f64)>,
         /// Arc-length spans (Nm) of the path's narrow passages and their approaches,
-        /// where a ship without a turn limit steps exactly along the path.
-        exact: Vec<(f64, f64)>,
+        /// where the ship steps exactly along the path, with each passage's mid-line
+        /// (entry, exit), which a turn-limited ship lands on exactly.
+        exact: Vec<(f64, f64, Vec2, Vec2)>,
     },
     /// Following the edge of the obstacle area.
     Wall {
@@ -689,8 +690,27 @@ impl<'p, 'a> Steps<'p, 'a> {
             // the path's corners smoothly, with the chord as its second choice where a
             // narrow passage refuses the pursuit's course.
             let look = (2.0 * self.planner.step_nm).max(self.planner.orbit_radius_nm);
-            let in_passage = exact.iter().any(|&(a, b)| (a..=b).contains(&s));
-            let carrot = if in_passage {
+            let passage = exact.iter().find(|&&(a, b, ..)| (a..=b).contains(&s));
+            // A turn-limited ship may not turn onto the mid-line in one chord: it lands on
+            // it exactly over a few steps, each within the turn limit.
+            let landing = match (passage, self.planner.max_turn_deg) {
+                (Some(&(_, _, entry, exit)), Some(turn)) => passage::landing_course(
+                    self.position,
+                    self.course_deg,
+                    (entry, exit),
+                    self.planner.step_nm,
+                    turn,
+                ),
+                _ => None,
+            };
+            if let Some(c) = landing {
+                self.path_hint = Some(c);
+                if let Mode::Guide { progress_nm, .. } = &mut self.mode {
+                    *progress_nm = s;
+                }
+                return c;
+            }
+            let carrot = if passage.is_some() {
                 chord
             } else {
                 point_at(path, cum, s + look)
@@ -1252,15 +1272,21 @@ impl Planner<'_> {
         };
         let (path, mid_lines) = passage::through_gaps(&path, &self.index, params);
         let mut mode = guide_mode(path, leave);
-        if let Mode::Guide { cum, exact, .. } = &mut mode {
+        if let Mode::Guide {
+            cum, exact, path, ..
+        } = &mut mode
+        {
             // From the leg before the entry to the leg after the exit: the ship is on the
             // path by the entry, and leaves the narrow part along the path.
             let last = cum.len() - 1;
-            exact.extend(
-                mid_lines
-                    .iter()
-                    .map(|&i| (cum[i.saturating_sub(1)], cum[(i + 2).min(last)])),
-            );
+            exact.extend(mid_lines.iter().map(|&i| {
+                (
+                    cum[i.saturating_sub(1)],
+                    cum[(i + 2).min(last)],
+                    path[i],
+                    path[i + 1],
+                )
+            }));
         }
         mode
     }

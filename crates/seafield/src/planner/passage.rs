@@ -16,6 +16,7 @@
 
 use crate::geometry::{Vec2, closest_on_segment, segments_intersect};
 use crate::index::{ObstacleIndex, Primitive, Shape};
+use crate::units::{course_to_unit, normalize_course_deg, turn_deg, unit_to_course_deg};
 
 /// A primitive as a core (a point or a segment) and a radius around it.
 fn core(p: &Primitive) -> (Vec2, Vec2, f64) {
@@ -233,6 +234,94 @@ pub(super) fn chord_point(path: &[Vec2], cum: &[f64], p: Vec2, from_nm: f64, ste
     end
 }
 
+/// Longest landing manoeuvre [`landing_course`] plans, in steps.
+const MAX_LANDING_STEPS: usize = 64;
+
+/// The course of the first step of a manoeuvre that puts a ship at `p` on course `c_deg`
+/// exactly on the line from `entry` to `exit`, heading along it, before it passes `exit`:
+/// the first step on a course within the turn limit, then steps that turn evenly, each by
+/// at most `max_turn_deg`, until the course is the line's. The last of them runs along the
+/// line, so the one before ends on it. `None` when the ship is on the line already, or no
+/// such manoeuvre of at most [`MAX_LANDING_STEPS`] steps exists.
+///
+/// The first course is found by bisection on the final distance from the line, which is
+/// continuous in it for a fixed number of steps: taken again at every step, the manoeuvre
+/// ends on the line to rounding.
+pub(super) fn landing_course(
+    p: Vec2,
+    c_deg: f64,
+    (entry, exit): (Vec2, Vec2),
+    step_nm: f64,
+    max_turn_deg: f64,
+) -> Option<f64> {
+    let u = (exit - entry).normalized()?;
+    let line_deg = unit_to_course_deg(u);
+    let off = |q: Vec2| u.cross(q - entry);
+    let scale = step_nm * 1e-12 + 4.0 * f64::EPSILON * (entry.norm() + p.norm());
+    if off(p).abs() <= scale && turn_deg(line_deg, c_deg).abs() <= 1e-9 {
+        return None;
+    }
+    // Only from close to the entry, heading roughly along the line: farther out the guide
+    // brings the ship there; a landing from abeam would be a loop.
+    let to_entry = (entry - p).norm();
+    let radius = step_nm / (2.0 * (max_turn_deg.to_radians() / 2.0).sin());
+    if (exit - p).dot(u) <= step_nm
+        || to_entry > 4.0 * (radius + step_nm)
+        || turn_deg(line_deg, c_deg).abs() > 90.0
+    {
+        return None;
+    }
+    // Final offset from the line after the first step on `c1` and `n − 1` even turns.
+    let end = |c1: f64, n: usize| -> (f64, f64) {
+        let theta = turn_deg(line_deg, c1);
+        let mut q = p + course_to_unit(c1) * step_nm;
+        for k in 1..n {
+            let ck = c1 - theta * k as f64 / (n - 1) as f64;
+            q += course_to_unit(ck) * step_nm;
+        }
+        (off(q), (q - p).dot(u))
+    };
+    for n in 2..=MAX_LANDING_STEPS {
+        // First courses within the turn limit whose error the rest can take out.
+        let reach = (n - 1) as f64 * max_turn_deg;
+        let from_here = turn_deg(line_deg, c_deg);
+        let lo = (from_here - max_turn_deg).max(-reach);
+        let hi = (from_here + max_turn_deg).min(reach);
+        if lo > hi {
+            continue;
+        }
+        // A bracket of the offset's sign change, then bisection.
+        const SAMPLES: usize = 16;
+        let at = |i: usize| lo + (hi - lo) * i as f64 / SAMPLES as f64;
+        let mut prev = (at(0), end(normalize_course_deg(line_deg + at(0)), n).0);
+        for i in 1..=SAMPLES {
+            let t = at(i);
+            let f = end(normalize_course_deg(line_deg + t), n).0;
+            if prev.1 == 0.0 || (prev.1 < 0.0) != (f < 0.0) {
+                let (mut a, mut fa, mut b) = (prev.0, prev.1, t);
+                for _ in 0..80 {
+                    let m = 0.5 * (a + b);
+                    let fm = end(normalize_course_deg(line_deg + m), n).0;
+                    if (fm < 0.0) == (fa < 0.0) && fm != 0.0 {
+                        a = m;
+                        fa = fm;
+                    } else {
+                        b = m;
+                    }
+                }
+                let c1 = normalize_course_deg(line_deg + 0.5 * (a + b));
+                // Landed before the exit, and not behind the ship.
+                let (_, along) = end(c1, n);
+                if along > 0.0 && along + step_nm < (exit - p).dot(u) {
+                    return Some(c1);
+                }
+            }
+            prev = (t, f);
+        }
+    }
+    None
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -246,6 +335,27 @@ mod tests {
             out.push(acc);
         }
         out
+    }
+
+    #[test]
+    fn a_turn_limited_ship_lands_on_a_line_exactly() {
+        // Heading north-east, 2 Nm west of a line running north; 10° a step at most.
+        let (entry, exit) = (Vec2::new(2.0, 0.0), Vec2::new(2.0, 20.0));
+        let (mut p, mut c) = (Vec2::ZERO, 45.0);
+        let step = 0.1;
+        let mut landed = false;
+        for _ in 0..200 {
+            let Some(next) = landing_course(p, c, (entry, exit), step, 10.0) else {
+                landed = true;
+                break;
+            };
+            assert!(turn_deg(c, next).abs() <= 10.0 + 1e-9, "{c} -> {next}");
+            c = next;
+            p += course_to_unit(c) * step;
+        }
+        assert!(landed, "never on the line: {p:?} {c}");
+        assert!((p.x - 2.0).abs() < 1e-9, "{p:?}");
+        assert!(turn_deg(0.0, c).abs() < 1e-6, "{c}");
     }
 
     #[test]
