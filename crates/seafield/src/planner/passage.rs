@@ -261,13 +261,13 @@ pub(super) fn landing_course(
     if off(p).abs() <= scale && turn_deg(line_deg, c_deg).abs() <= 1e-9 {
         return None;
     }
-    // Only from close to the entry, heading roughly along the line: farther out the guide
-    // brings the ship there; a landing from abeam would be a loop.
+    // Only from close to the entry, and on courses within 90° of the line's: farther out
+    // the guide brings the ship there; a landing from farther round would be a loop.
     let to_entry = (entry - p).norm();
     let radius = step_nm / (2.0 * (max_turn_deg.to_radians() / 2.0).sin());
     if (exit - p).dot(u) <= step_nm
         || to_entry > 4.0 * (radius + step_nm)
-        || turn_deg(line_deg, c_deg).abs() > 90.0
+        || turn_deg(line_deg, c_deg).abs() > 90.0 + max_turn_deg
     {
         return None;
     }
@@ -285,8 +285,8 @@ pub(super) fn landing_course(
         // First courses within the turn limit whose error the rest can take out.
         let reach = (n - 1) as f64 * max_turn_deg;
         let from_here = turn_deg(line_deg, c_deg);
-        let lo = (from_here - max_turn_deg).max(-reach);
-        let hi = (from_here + max_turn_deg).min(reach);
+        let lo = (from_here - max_turn_deg).max(-reach).max(-90.0);
+        let hi = (from_here + max_turn_deg).min(reach).min(90.0);
         if lo > hi {
             continue;
         }
