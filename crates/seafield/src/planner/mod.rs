@@ -1203,7 +1203,8 @@ impl<'p, 'a> Steps<'p, 'a> {
         let params = maneuver::SearchParams {
             step_nm: pl.step_nm,
             max_turn_deg: turn,
-            hold_steps: 3,
+            // Coarser for wide turning circles, whose manoeuvres span more steps.
+            hold_steps: ((pl.orbit_radius_nm / (4.0 * pl.step_nm)).ceil() as usize).clamp(3, 12),
             max_expansions: 50_000,
             // Near the goal, to the goal itself: the last part (a bay) is the hard one.
             progress_nm: if total <= 2.0 * horizon {
