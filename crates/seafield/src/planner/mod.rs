@@ -385,7 +385,12 @@ enum Mode {
     /// A burst of random movement.
     Random { course_deg: f64, steps_left: usize },
     /// Steps found by a manoeuvre search ([`maneuver`]), each checked, taken as they are.
-    Script { steps: VecDeque<(f64, Vec2)> },
+    /// Steps planned as a whole (a manoeuvre search, a landing on a passage's mid-line),
+    /// each checked, taken as they are; then `then` (a fresh guide when `None`).
+    Script {
+        steps: VecDeque<(f64, Vec2)>,
+        then: Option<Box<Mode>>,
+    },
 }
 
 /// The obstacles near the ship, refreshed when it has moved far enough.
@@ -691,25 +696,6 @@ impl<'p, 'a> Steps<'p, 'a> {
             // narrow passage refuses the pursuit's course.
             let look = (2.0 * self.planner.step_nm).max(self.planner.orbit_radius_nm);
             let passage = exact.iter().find(|&&(a, b, ..)| (a..=b).contains(&s));
-            // A turn-limited ship may not turn onto the mid-line in one chord: it lands on
-            // it exactly over a few steps, each within the turn limit.
-            let landing = match (passage, self.planner.max_turn_deg) {
-                (Some(&(_, _, entry, exit)), Some(turn)) => passage::landing_course(
-                    self.position,
-                    self.course_deg,
-                    (entry, exit),
-                    self.planner.step_nm,
-                    turn,
-                ),
-                _ => None,
-            };
-            if let Some(c) = landing {
-                self.path_hint = Some(c);
-                if let Mode::Guide { progress_nm, .. } = &mut self.mode {
-                    *progress_nm = s;
-                }
-                return c;
-            }
             let carrot = if passage.is_some() {
                 chord
             } else {
@@ -1070,12 +1056,15 @@ impl<'p, 'a> Steps<'p, 'a> {
         }
         self.refresh_nearby();
         self.gather_close();
-        if let Mode::Script { steps } = &mut self.mode {
+        if let Mode::Script { steps, then } = &mut self.mode {
             match steps.pop_front() {
                 Some((course, to)) => {
                     self.t_s += s.planner.time_step_s;
                     self.take(to, course);
                     return;
+                }
+                None if then.is_some() => {
+                    self.mode = *then.take().expect("checked");
                 }
                 None => {
                     self.committed_step = self.step;
@@ -1128,6 +1117,9 @@ impl<'p, 'a> Steps<'p, 'a> {
                 }
                 return;
             }
+        }
+        if self.start_landing() {
+            return;
         }
         let desired = self.desired_course();
         let hinted = match self.path_hint {
@@ -1233,11 +1225,70 @@ impl<'p, 'a> Steps<'p, 'a> {
             Some(steps) if !steps.is_empty() => {
                 self.mode = Mode::Script {
                     steps: steps.into(),
+                    then: None,
                 };
                 true
             }
             _ => false,
         }
+    }
+
+    /// A turn-limited ship in a narrow passage's approach that is not on its mid-line
+    /// lands on it exactly ([`passage::landing_plan`]), by steps planned as a whole and
+    /// checked, then follows the guide on. True when such a landing was started.
+    fn start_landing(&mut self) -> bool {
+        let pl = self.planner;
+        let Some(turn) = pl.max_turn_deg else {
+            return false;
+        };
+        let Mode::Guide {
+            path,
+            cum,
+            progress_nm,
+            exact,
+            ..
+        } = &self.mode
+        else {
+            return false;
+        };
+        let window = pl.projection_window_nm();
+        let (s, _) = project_on_path(path, cum, self.position, *progress_nm, window);
+        let Some(&(_, _, entry, exit)) = exact.iter().find(|&&(a, b, ..)| (a..=b).contains(&s))
+        else {
+            return false;
+        };
+        let Some(steps) = passage::landing_plan(
+            self.position,
+            self.course_deg,
+            (entry, exit),
+            pl.step_nm,
+            turn,
+        ) else {
+            return false;
+        };
+        let clear = pl.safety_nm() + pl.slack_nm;
+        let mut from = self.position;
+        for &(_, to) in &steps {
+            if pl.index.segment_nearest_below(from, to, clear).is_some() {
+                return false;
+            }
+            from = to;
+        }
+        let Some(&(last_course, last)) = steps.last() else {
+            return false;
+        };
+        // The state it ends in is safe (it will sail the mid-line on).
+        let mut prims = Vec::new();
+        pl.index.primitives_near(last, pl.reach_nm, &mut prims);
+        if !pl.state_safe(&prims, last, last_course) {
+            return false;
+        }
+        let then = Box::new(std::mem::replace(&mut self.mode, Mode::Field));
+        self.mode = Mode::Script {
+            steps: steps.into(),
+            then: Some(then),
+        };
+        true
     }
 
     fn take(&mut self, to: Vec2, course_deg: f64) {

@@ -237,7 +237,7 @@ pub(super) fn chord_point(path: &[Vec2], cum: &[f64], p: Vec2, from_nm: f64, ste
 /// Longest landing manoeuvre [`landing_course`] plans, in steps.
 const MAX_LANDING_STEPS: usize = 64;
 
-/// The course of the first step of a manoeuvre that puts a ship at `p` on course `c_deg`
+/// The steps (course, end point) of a manoeuvre that puts a ship at `p` on course `c_deg`
 /// exactly on the line from `entry` to `exit`, heading along it, before it passes `exit`:
 /// the first step on a course within the turn limit, then steps that turn evenly, each by
 /// at most `max_turn_deg`, until the course is the line's. The last of them runs along the
@@ -245,19 +245,19 @@ const MAX_LANDING_STEPS: usize = 64;
 /// such manoeuvre of at most [`MAX_LANDING_STEPS`] steps exists.
 ///
 /// The first course is found by bisection on the final distance from the line, which is
-/// continuous in it for a fixed number of steps: taken again at every step, the manoeuvre
-/// ends on the line to rounding.
-pub(super) fn landing_course(
+/// continuous in it for a fixed number of steps, so the manoeuvre ends on the line to
+/// rounding; the fewest steps that do it are taken.
+pub(super) fn landing_plan(
     p: Vec2,
     c_deg: f64,
     (entry, exit): (Vec2, Vec2),
     step_nm: f64,
     max_turn_deg: f64,
-) -> Option<f64> {
+) -> Option<Vec<(f64, Vec2)>> {
     let u = (exit - entry).normalized()?;
     let line_deg = unit_to_course_deg(u);
     let off = |q: Vec2| u.cross(q - entry);
-    let scale = step_nm * 1e-12 + 4.0 * f64::EPSILON * (entry.norm() + p.norm());
+    let scale = step_nm * 1e-9 + 4.0 * f64::EPSILON * (entry.norm() + p.norm());
     if off(p).abs() <= scale && turn_deg(line_deg, c_deg).abs() <= 1e-9 {
         return None;
     }
@@ -271,14 +271,21 @@ pub(super) fn landing_course(
     {
         return None;
     }
-    // Final offset from the line after the first step on `c1` and `n − 1` even turns.
-    let end = |c1: f64, n: usize| -> (f64, f64) {
+    // The steps: the first on `c1`, then `n − 1` that turn evenly to the line's course.
+    let steps = |c1: f64, n: usize| -> Vec<(f64, Vec2)> {
         let theta = turn_deg(line_deg, c1);
         let mut q = p + course_to_unit(c1) * step_nm;
+        let mut out = vec![(c1, q)];
         for k in 1..n {
-            let ck = c1 - theta * k as f64 / (n - 1) as f64;
+            let ck = normalize_course_deg(c1 - theta * k as f64 / (n - 1) as f64);
             q += course_to_unit(ck) * step_nm;
+            out.push((ck, q));
         }
+        out
+    };
+    // Final offset from the line, and how far along it.
+    let end = |c1: f64, n: usize| -> (f64, f64) {
+        let q = steps(c1, n).last().map_or(p, |s| s.1);
         (off(q), (q - p).dot(u))
     };
     for n in 2..=MAX_LANDING_STEPS {
@@ -313,7 +320,7 @@ pub(super) fn landing_course(
                 // Landed before the exit, and not behind the ship.
                 let (_, along) = end(c1, n);
                 if along > 0.0 && along + step_nm < (exit - p).dot(u) {
-                    return Some(c1);
+                    return Some(steps(c1, n));
                 }
             }
             prev = (t, f);
@@ -344,16 +351,16 @@ mod tests {
         let (mut p, mut c) = (Vec2::ZERO, 45.0);
         let step = 0.1;
         let mut landed = false;
-        for _ in 0..200 {
-            let Some(next) = landing_course(p, c, (entry, exit), step, 10.0) else {
-                landed = true;
-                break;
-            };
+        let plan = landing_plan(p, c, (entry, exit), step, 10.0).expect("a landing");
+        for (next, q) in plan {
             assert!(turn_deg(c, next).abs() <= 10.0 + 1e-9, "{c} -> {next}");
-            c = next;
-            p += course_to_unit(c) * step;
+            assert!((q.distance(p) - step).abs() < 1e-12);
+            (c, p) = (next, q);
+            landed = true;
         }
-        assert!(landed, "never on the line: {p:?} {c}");
+        assert!(landed);
+        // On the line and along it: nothing more to do.
+        assert_eq!(landing_plan(p, c, (entry, exit), step, 10.0), None);
         assert!((p.x - 2.0).abs() < 1e-9, "{p:?}");
         assert!(turn_deg(0.0, c).abs() < 1e-6, "{c}");
     }
