@@ -58,6 +58,7 @@ pub mod model;
 pub mod obstacle;
 pub mod plan;
 pub mod planner;
+pub mod traffic;
 pub mod units;
 
 pub use frame::{Frame, FramedScenario};
