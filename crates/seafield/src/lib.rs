@@ -21,7 +21,7 @@
 //! plane), [`geometry`], [`obstacle`], [`index`]
 //! (R-tree), [`field`] (forces, potential), [`guide`] (shortest safe path), [`planner`]
 //! (the step loop), [`mod@plan`] (results), [`metrics`], [`generate`] (seeded test scenarios
-//! with a proven ground truth), [`units`].
+//! with a proven ground truth), [`traffic`] (other ships: CPA, COLREGs encounters), [`units`].
 //!
 //! # Units
 //! Nautical miles, knots, seconds, degrees. The local plane has x east and y north; courses

@@ -3,10 +3,13 @@
 //!
 //! - [`cpa`]: closest point of approach of two ships on straight lines (TCPA, DCPA), and
 //!   the least distance over a time interval or a planner step.
+//! - [`colregs`]: encounter classification (rules 13–15) and the give-way / stand-on roles
+//!   (rules 16–17), with the danger test on DCPA and TCPA.
 //!
 //! Nothing here reads a file or knows the planner; it is used by it.
 //!
 //! # Units
 //! Nm (x east, y north), knots, seconds, degrees true.
 
+pub mod colregs;
 pub mod cpa;
