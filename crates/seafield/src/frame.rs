@@ -251,6 +251,40 @@ pub fn keep_away_extent_nm(scenario: &Scenario) -> f64 {
     far.map_or(0.0, |r| r + scenario.planner.safety_distance_nm.max(0.0))
 }
 
+/// The point `distance_nm` along the geodesic that leaves `lat`, `lon` on `azimuth_deg`
+/// (the direct geodesic problem, geographiclib); a negative distance goes backwards. Over
+/// the minutes a ship is dead-reckoned this is her track on a steady course: a geodesic
+/// and a rhumb line part by metres over tens of miles away from the poles.
+///
+/// # Units
+/// Degrees (latitude, longitude, azimuth true), Nm; the longitude out is in `[-180, 180)`.
+pub fn geodesic_destination(lat: f64, lon: f64, azimuth_deg: f64, distance_nm: f64) -> (f64, f64) {
+    let (lat2, lon2): (f64, f64) =
+        geodesic().direct(lat, lon, azimuth_deg, distance_nm * METRES_PER_NM);
+    (lat2, wrap_lon(lon2))
+}
+
+/// Half the base of the central difference in [`Frame::local_course_deg`], Nm (18.5 m):
+/// the projection is accurate to nanometres, so the direction is good to about 1e-7°.
+const LOCAL_COURSE_STEP_NM: f64 = 0.01;
+
+impl Frame {
+    /// The course in this frame's plane of a ship at `lat`, `lon` steering `azimuth_deg`
+    /// true on the Earth: the direction of her projected track there (a central difference
+    /// over ±18.5 m along the geodesic). It equals the azimuth at the origin and on any
+    /// line through it; elsewhere it differs by the projection's convergence, up to a
+    /// degree or more far from the origin at high latitudes.
+    ///
+    /// # Units
+    /// Degrees in (latitude, longitude, azimuth true); degrees out, clockwise from the
+    /// plane's y axis (north at the origin), in `[0, 360)`.
+    pub fn local_course_deg(&self, lat: f64, lon: f64, azimuth_deg: f64) -> f64 {
+        let (la, lo) = geodesic_destination(lat, lon, azimuth_deg, -LOCAL_COURSE_STEP_NM);
+        let (lb, lob) = geodesic_destination(lat, lon, azimuth_deg, LOCAL_COURSE_STEP_NM);
+        unit_to_course_deg(self.to_local(lb, lob) - self.to_local(la, lo))
+    }
+}
+
 /// A longitude in `[-180, 180)`.
 fn wrap_lon(lon: f64) -> f64 {
     let l = (lon + 180.0).rem_euclid(360.0) - 180.0;
@@ -300,6 +334,54 @@ mod tests {
             ("80S", Frame::new(-80.0, -45.0).unwrap()),
             ("antimeridian", Frame::new(-16.5, 179.9).unwrap()),
         ]
+    }
+
+    #[test]
+    fn destination_is_at_its_distance_and_azimuth() {
+        for (name, f) in frames() {
+            for (az, d) in [(0.0, 10.0), (77.0, 3.5), (200.0, 60.0), (315.0, 0.2)] {
+                let (lat, lon) = geodesic_destination(f.origin_lat_deg, f.origin_lon_deg, az, d);
+                // The inverse problem, solved independently of the direct one.
+                let (s_m, azi1, _, _): (f64, f64, f64, f64) =
+                    geodesic().inverse(f.origin_lat_deg, f.origin_lon_deg, lat, lon);
+                assert!((s_m / NM - d).abs() < 1e-9, "{name} {az} {d}");
+                assert!(crate::units::turn_deg(az, azi1).abs() < 1e-9, "{name} {az}");
+                assert!((-180.0..180.0).contains(&lon));
+                let same = geodesic_destination(lat, lon, az, 0.0);
+                assert!((same.0 - lat).abs() < 1e-12 && (same.1 - lon).abs() < 1e-12);
+            }
+        }
+    }
+
+    #[test]
+    fn local_course_is_the_azimuth_along_lines_through_the_origin() {
+        for (name, f) in frames() {
+            for az in [0.0, 45.0, 135.0, 250.0] {
+                assert!(
+                    crate::units::turn_deg(
+                        az,
+                        f.local_course_deg(f.origin_lat_deg, f.origin_lon_deg, az)
+                    )
+                    .abs()
+                        < 1e-6,
+                    "{name} at the origin, {az}"
+                );
+                // 150 Nm out along the line, the ship heading on along it (its azimuth
+                // there is the geodesic's forward azimuth), and heading back in.
+                let (lat, lon, azi2): (f64, f64, f64) =
+                    geodesic().direct(f.origin_lat_deg, f.origin_lon_deg, az, 150.0 * NM);
+                let out = f.local_course_deg(lat, lon, azi2);
+                let back = f.local_course_deg(lat, lon, azi2 + 180.0);
+                assert!(
+                    crate::units::turn_deg(az, out).abs() < 1e-6,
+                    "{name} {az}: {out}"
+                );
+                assert!(
+                    crate::units::turn_deg(az + 180.0, back).abs() < 1e-6,
+                    "{name} {az}: {back}"
+                );
+            }
+        }
     }
 
     #[test]
