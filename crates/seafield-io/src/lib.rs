@@ -2,7 +2,8 @@
 //!
 //! File formats for [`seafield`]: scenarios in TOML or JSON, the JSON report of a plan, the
 //! route as CSV, and safe file output. It works over strings, readers and writers, with a few
-//! small path helpers; it knows nothing of command lines.
+//! small path helpers; it knows nothing of command lines. [`ais`] reads AIS targets from
+//! NMEA 0183 `!AIVDM` sentences and places them in a frame as vessels.
 //!
 //! # Scenario format
 //! ```toml
@@ -83,6 +84,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod ais;
 mod batched;
 mod csv;
 mod error;
