@@ -686,7 +686,7 @@ impl<'p, 'a> Steps<'p, 'a> {
         } = &self.mode
         {
             let window = self.planner.projection_window_nm();
-            let (s, _) = project_on_path(path, cum, self.position, *progress_nm, window);
+            let (s, off_nm) = project_on_path(path, cum, self.position, *progress_nm, window);
             // The step to the path's point one step away: a ship on the path stays on it.
             let chord = passage::chord_point(path, cum, self.position, s, self.planner.step_nm);
             let next = chord - self.position;
@@ -696,10 +696,13 @@ impl<'p, 'a> Steps<'p, 'a> {
             // narrow passage refuses the pursuit's course.
             let look = (2.0 * self.planner.step_nm).max(self.planner.orbit_radius_nm);
             let passage = exact.iter().find(|&&(a, b, ..)| (a..=b).contains(&s));
-            let carrot = if passage.is_some() {
-                chord
-            } else {
-                point_at(path, cum, s + look)
+            // In a passage the ship steps exactly along the path, once it is close to it
+            // (a chord from farther off would be a sharp jog): until then it closes in.
+            let close = off_nm <= 0.1 * self.planner.step_nm;
+            let carrot = match passage {
+                Some(_) if close => chord,
+                Some(_) => point_at(path, cum, s + 2.0 * self.planner.step_nm),
+                None => point_at(path, cum, s + look),
             };
             if let Mode::Guide { progress_nm, .. } = &mut self.mode {
                 *progress_nm = s;

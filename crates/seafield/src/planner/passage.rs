@@ -150,9 +150,10 @@ pub(super) fn through_gaps(
         let reach = 0.5 * a.distance(b) + p.clear_nm + p.band_nm;
         prims.clear();
         index.primitives_near((a + b) * 0.5, reach, &mut prims);
-        // A gap already passed is not passed again from its far side.
+        // Only a narrow gap (a path between two obstacles it merely touches on either side,
+        // an inner tangent, is safe as it is), and one not passed already.
         let gap = gap_on(a, b, &prims, p.clear_nm + p.band_nm).filter(|g| {
-            g.width_nm >= 2.0 * p.clear_nm
+            (2.0 * p.clear_nm..2.0 * (p.clear_nm + p.band_nm)).contains(&g.width_nm)
                 && passed.iter().all(|m: &Vec2| m.distance(g.mid) > p.step_nm)
         });
         let mut next = i + 1;
