@@ -264,6 +264,22 @@ impl<'a> Planner<'a> {
         }
     }
 
+    /// For a turn-limited ship: no orbit at the tightest turn through the goal, on any of
+    /// 16 courses, keeps the safety distance (the goal lies in a bay or a narrow channel).
+    fn goal_is_tight(&self) -> bool {
+        let Some(turn) = self.max_turn_deg else {
+            return false;
+        };
+        let mut prims = Vec::new();
+        self.index
+            .primitives_near(self.target, self.reach_nm, &mut prims);
+        !(0..16).any(|k| {
+            let c = 22.5 * k as f64;
+            self.orbit_safe(&prims, self.target, c + turn, 1.0)
+                || self.orbit_safe(&prims, self.target, c - turn, -1.0)
+        })
+    }
+
     fn safety_nm(&self) -> f64 {
         self.scenario.planner.safety_distance_nm
     }
@@ -833,8 +849,13 @@ impl<'p, 'a> Steps<'p, 'a> {
     fn escape(&mut self) -> bool {
         // A turn-limited ship that stalls again near the goal may need to line up with a
         // narrow way in: a search finds it, where the guide's corners cannot be followed.
-        // Not at the first stall: the guide usually gets the ship on.
-        if !self.escapes.is_empty() && self.maneuver(true) {
+        // Only where it stalled before, or for a goal with no room to turn round it (a
+        // bay): elsewhere the guide gets the ship on, and by a shorter way than the search's.
+        let pl = self.planner;
+        let again = self.escapes.iter().any(|e| {
+            e.position.distance(self.position) < 2.0 * pl.scenario.planner.detection_range_nm
+        });
+        if !self.escapes.is_empty() && (again || pl.goal_is_tight()) && self.maneuver(true) {
             return true;
         }
         let pl = self.planner;
