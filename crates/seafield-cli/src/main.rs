@@ -167,7 +167,7 @@ enum Command {
     /// Plan a safe route for a scenario and write its report (and optionally a plot and CSV)
     #[command(long_about = PLAN_LONG_ABOUT, after_help = PLAN_AFTER_HELP)]
     Plan(PlanArgs),
-    /// Write seeded random scenarios (five categories) with their ground truth
+    /// Write seeded random scenarios (ten categories) with their ground truth
     #[command(long_about = generate::GENERATE_LONG_ABOUT)]
     Generate(generate::GenerateArgs),
     /// Plan many scenarios in parallel and check them: reached, safe, unreachable when so
