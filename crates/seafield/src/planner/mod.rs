@@ -1089,6 +1089,18 @@ impl<'p, 'a> Steps<'p, 'a> {
                 }
                 None if then.is_some() => {
                     self.mode = *then.take().expect("checked");
+                    // The script may have gone farther than a step's projection window.
+                    let here = self.position;
+                    if let Mode::Guide {
+                        path,
+                        cum,
+                        progress_nm,
+                        ..
+                    } = &mut self.mode
+                    {
+                        *progress_nm =
+                            project_on_path(path, cum, here, *progress_nm, f64::INFINITY).0;
+                    }
                 }
                 None => {
                     self.committed_step = self.step;
