@@ -3,9 +3,10 @@
 //! independently of the planner: clearance on every segment, step lengths, turn rate.
 
 mod common;
+use common::scenario;
 
 use seafield::units::turn_deg;
-use seafield::{Circle, Goal, Obstacle, Plan, PlannerConfig, Polygon, Scenario, Ship, Vec2, plan};
+use seafield::{Circle, Obstacle, Plan, Polygon, Scenario, Vec2, plan};
 
 fn v(x: f64, y: f64) -> Vec2 {
     Vec2::new(x, y)
@@ -25,25 +26,6 @@ fn circle(x: f64, y: f64, r: f64) -> Obstacle {
         center: v(x, y),
         radius_nm: r,
     })
-}
-
-fn scenario(start: Vec2, goal: Vec2, obstacles: Vec<Obstacle>) -> Scenario {
-    Scenario {
-        name: None,
-        ship: Ship {
-            position: start,
-            course_deg: 0.0,
-            speed_kn: 10.0,
-            max_turn_rate_deg_per_min: None,
-        },
-        goal: Goal {
-            position: goal,
-            radius_nm: 0.2,
-        },
-        obstacles,
-        vessels: vec![],
-        planner: PlannerConfig::default(),
-    }
 }
 
 /// Plans `s` and checks, independently, that it reached the goal with every segment at

@@ -7,10 +7,10 @@ use seafield::generate::{
     generate, generate_all_mixed, generate_mixed, generation_cell_nm,
 };
 use seafield::units::{distance_nm, turn_deg, unit_to_course_deg};
-use seafield::{Circle, Goal, Obstacle, PlannerConfig, Polygon, Scenario, Ship, Vec2};
+use seafield::{Circle, Obstacle, PlannerConfig, Polygon, Scenario, Vec2};
 
 mod common;
-use common::geo_clearance;
+use common::{geo_clearance, scenario};
 
 const SEEDS: u64 = 30;
 
@@ -164,25 +164,6 @@ fn the_generated_mix_varies() {
             .obstacles
             .len();
         assert!((5..=40).contains(&k), "circle-field #{seed}: {k} circles");
-    }
-}
-
-fn scenario(start: Vec2, goal: Vec2, obstacles: Vec<Obstacle>) -> Scenario {
-    Scenario {
-        name: None,
-        ship: Ship {
-            position: start,
-            course_deg: 0.0,
-            speed_kn: 10.0,
-            max_turn_rate_deg_per_min: None,
-        },
-        goal: Goal {
-            position: goal,
-            radius_nm: 0.2,
-        },
-        obstacles,
-        vessels: vec![],
-        planner: PlannerConfig::default(),
     }
 }
 

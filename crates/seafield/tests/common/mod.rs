@@ -1,7 +1,7 @@
 //! Helpers shared by the integration tests.
 
 use geo::{Distance, Euclidean, Line, LineString, Polygon as GeoPolygon, coord};
-use seafield::{Obstacle, Vec2};
+use seafield::{Goal, Obstacle, PlannerConfig, Scenario, Ship, Vec2};
 
 /// Smallest distance from segment `a`–`b` to the obstacle, computed with `geo`.
 pub fn geo_clearance(o: &Obstacle, a: Vec2, b: Vec2) -> f64 {
@@ -33,4 +33,26 @@ pub fn route_clearance(points: &[seafield::TrajectoryPoint], obstacles: &[Obstac
                 .map(move |o| geo_clearance(o, w[0].position, w[1].position))
         })
         .fold(f64::INFINITY, f64::min)
+}
+
+/// A scenario with a ship at `start` heading north at 10 kn, without a turn limit, a goal
+/// of radius 0.2 Nm and the default planner.
+#[allow(dead_code)]
+pub fn scenario(start: Vec2, goal: Vec2, obstacles: Vec<Obstacle>) -> Scenario {
+    Scenario {
+        name: None,
+        ship: Ship {
+            position: start,
+            course_deg: 0.0,
+            speed_kn: 10.0,
+            max_turn_rate_deg_per_min: None,
+        },
+        goal: Goal {
+            position: goal,
+            radius_nm: 0.2,
+        },
+        obstacles,
+        vessels: vec![],
+        planner: PlannerConfig::default(),
+    }
 }
