@@ -660,8 +660,11 @@ impl<'p, 'a> Steps<'p, 'a> {
         if let Some((_, c, to)) = best {
             return Some((c, to));
         }
-        // The exact limits (the orbit invariant's fallback) and, unlimited, the way back.
-        for off in [lo, hi] {
+        // The invariant's own successors, which the search above may step over (in a neck
+        // they can be the only admissible courses): straight on (a state safe by a straight
+        // run leads to one with a shorter run), and the exact limits (a safe orbit goes on),
+        // which for a ship without a limit are also the way back.
+        for off in [0.0, lo, hi] {
             let c = normalize_course_deg(self.course_deg + off);
             if let Some(to) = self.admissible(c) {
                 return Some((c, to));
