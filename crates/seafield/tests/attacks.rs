@@ -168,3 +168,15 @@ fn a_start_on_the_safety_boundary_sails_away() {
         reached_safely(&s);
     }
 }
+
+#[test]
+fn a_turn_limited_ship_goes_straight_on_through_a_neck() {
+    // A thin gap where, a few steps into the mid-line, straight on is the only admissible
+    // course: the course search must try it (it once stepped over it and ended stuck).
+    let g = seafield::generate::generate(
+        seafield::generate::Category::OffsetGap,
+        487_959_924_750_191_672,
+    );
+    assert!(g.scenario.ship.max_turn_rate_deg_per_min.is_some());
+    reached_safely(&g.scenario);
+}
