@@ -16,10 +16,13 @@
 //!   safety distance from every obstacle: each step is checked before it is taken.
 //! - **Turn-rate limit.** A ship turning at its largest rate with equal steps moves on a
 //!   circle (a regular polygon inscribed in it). A state is *safe* when one of its two
-//!   such orbits (port or starboard) keeps the safety distance; a step is only taken if it
-//!   leads to a safe state, and the hardest turn towards a safe orbit always does, so the
-//!   ship is never carried into a place it cannot turn away from. This needs the initial
-//!   state to be safe; when it is not, steps are still checked but the plan may end stuck.
+//!   such orbits (port or starboard) keeps the safety distance, or a straight run leads to
+//!   such a state or into the goal ([`safety`]); a step is only taken if it leads to a safe
+//!   state, and straight on or the hardest turn always does, so the ship is never carried
+//!   into a place it cannot turn away from. Where the initial state is not safe, or no
+//!   course keeps a safe state, a search over the ship's manoeuvres ([`maneuver`]) finds a
+//!   checked way to one; when it finds none the steps are still checked but the plan may
+//!   end stuck. Narrow gaps on a guide are sailed along their mid-lines ([`passage`]).
 //! - **Answer.** The shortest safe path (the global guide, [`crate::guide`]) is computed
 //!   first: when none exists the plan ends `Unreachable` at once. When the field stalls
 //!   (a local minimum, an oscillation), the configured [`EscapeStrategy`] takes over; the
