@@ -438,7 +438,8 @@ pub fn write_file_atomic(path: &Path, contents: &[u8]) -> Result<(), OutputError
 mod tests {
     use super::*;
 
-    fn entries(dir: &Path) -> Vec<String> {
+    /// The names in `dir`, sorted (temporary files left behind would show here).
+    pub(super) fn entries(dir: &Path) -> Vec<String> {
         let mut v: Vec<String> = fs::read_dir(dir)
             .unwrap()
             .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
@@ -547,16 +548,8 @@ mod unix_tests {
     use std::sync::mpsc;
     use std::time::Duration;
 
+    use super::tests::entries;
     use super::*;
-
-    fn entries(dir: &Path) -> Vec<String> {
-        let mut v: Vec<String> = fs::read_dir(dir)
-            .unwrap()
-            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
-            .collect();
-        v.sort();
-        v
-    }
 
     fn is_link(p: &Path) -> bool {
         fs::symlink_metadata(p).unwrap().file_type().is_symlink()
