@@ -900,6 +900,21 @@ fn circle_field(rng: &mut Rng) -> Layout {
     layout
 }
 
+/// A U-shaped polygon open towards −x: `depth` deep along x, `hw` half wide, walls `t`
+/// thick, Nm.
+fn u_polygon(depth: f64, hw: f64, t: f64) -> Obstacle {
+    Obstacle::Polygon(Polygon::new(vec![
+        v(0.0, -hw),
+        v(depth, -hw),
+        v(depth, hw),
+        v(0.0, hw),
+        v(0.0, hw - t),
+        v(depth - t, hw - t),
+        v(depth - t, -hw + t),
+        v(0.0, -hw + t),
+    ]))
+}
+
 /// The U in its own frame: x from the opening (x = 0) to the bottom, y across. The walls
 /// are thinned where needed (down to 0.3 Nm, or circles of 0.15 Nm) so that the pocket is
 /// wide enough for the ship to enter, as in a real trap.
@@ -910,16 +925,7 @@ fn u_shape(rng: &mut Rng) -> Vec<Obstacle> {
     let wall_room = width - 2.0 * safety() - 0.4;
     if rng.chance(0.5) {
         let t = rng.range(0.3, 1.0).min((wall_room / 2.0).max(0.3));
-        vec![Obstacle::Polygon(Polygon::new(vec![
-            v(0.0, -hw),
-            v(depth, -hw),
-            v(depth, hw),
-            v(0.0, hw),
-            v(0.0, hw - t),
-            v(depth - t, hw - t),
-            v(depth - t, -hw + t),
-            v(0.0, -hw + t),
-        ]))]
+        vec![u_polygon(depth, hw, t)]
     } else {
         let r = rng.range(0.25, 0.6).min((wall_room / 4.0).max(0.15));
         chain(
@@ -1183,19 +1189,7 @@ fn fallback(category: Category) -> Layout {
         // A 5 Nm U, walls 0.5 Nm thick, from 6 to 10 Nm along the track.
         Category::UTrap => {
             let (hw, d, t) = (2.5, 4.0, 0.5);
-            transform(
-                &[Obstacle::Polygon(Polygon::new(vec![
-                    v(0.0, -hw),
-                    v(d, -hw),
-                    v(d, hw),
-                    v(0.0, hw),
-                    v(0.0, hw - t),
-                    v(d - t, hw - t),
-                    v(d - t, -hw + t),
-                    v(0.0, -hw + t),
-                ]))],
-                Frame::new(v(6.0, 0.0), 0.0),
-            )
+            transform(&[u_polygon(d, hw, t)], Frame::new(v(6.0, 0.0), 0.0))
         }
         // A 70° V with 5 Nm arms, apex at 11 Nm.
         Category::VTrap => transform(
