@@ -101,10 +101,7 @@ pub(super) fn search(
 ) -> Option<Vec<(f64, Vec2)>> {
     let path = target.path;
     let goal = *path.last()?;
-    let mut cum = vec![0.0];
-    for w in path.windows(2) {
-        cum.push(cum.last().copied().unwrap_or(0.0) + w[0].distance(w[1]));
-    }
+    let cum = super::passage::arc_lengths(path);
     let total = *cum.last().unwrap_or(&0.0);
     // Beyond the path's end only the goal itself ends the search: a point past the goal
     // projects onto the end too.

@@ -390,10 +390,8 @@ enum Mode {
         progress_nm: f64,
         /// For a local guide: back to the field once this far from this point.
         leave: Option<(Vec2, f64)>,
-        /// Arc-length spans (Nm) of the path's narrow passages and their approaches,
-        /// where the ship steps exactly along the path, with each passage's mid-line
-        /// (entry, exit), which a turn-limited ship lands on exactly.
-        exact: Vec<(f64, f64, Vec2, Vec2)>,
+        /// The path's narrow passages, where the ship steps exactly along the path.
+        exact: Vec<Passage>,
     },
     /// Following the edge of the obstacle area.
     Wall {
@@ -410,6 +408,24 @@ enum Mode {
         steps: VecDeque<(f64, Vec2)>,
         then: Option<Box<Mode>>,
     },
+}
+
+/// A narrow passage on a guide's path ([`passage::through_gaps`]).
+#[derive(Debug, Clone, Copy)]
+struct Passage {
+    /// Arc-length span (Nm) of the passage and its approaches: from the leg before its
+    /// mid-line to the leg after it.
+    from_nm: f64,
+    to_nm: f64,
+    /// The mid-line, which a turn-limited ship lands on exactly.
+    entry: Vec2,
+    exit: Vec2,
+}
+
+impl Passage {
+    fn spans(&self, s_nm: f64) -> bool {
+        (self.from_nm..=self.to_nm).contains(&s_nm)
+    }
 }
 
 /// The obstacles near the ship, refreshed when it has moved far enough.
@@ -717,7 +733,7 @@ impl<'p, 'a> Steps<'p, 'a> {
             // the path's corners smoothly, with the chord as its second choice where a
             // narrow passage refuses the pursuit's course.
             let look = (2.0 * self.planner.step_nm).max(self.planner.orbit_radius_nm);
-            let passage = exact.iter().find(|&&(a, b, ..)| (a..=b).contains(&s));
+            let passage = exact.iter().find(|p| p.spans(s));
             // In a passage the ship steps exactly along the path, once it is close to it
             // (a chord from farther off would be a sharp jog): until then it closes in.
             let close = off_nm <= 0.1 * self.planner.step_nm;
@@ -1295,8 +1311,7 @@ impl<'p, 'a> Steps<'p, 'a> {
         };
         let window = pl.projection_window_nm();
         let (s, _) = project_on_path(path, cum, self.position, *progress_nm, window);
-        let Some(&(_, _, entry, exit)) = exact.iter().find(|&&(a, b, ..)| (a..=b).contains(&s))
-        else {
+        let Some(&Passage { entry, exit, .. }) = exact.iter().find(|p| p.spans(s)) else {
             return false;
         };
         let Some(steps) = passage::landing_plan(
@@ -1365,41 +1380,26 @@ impl Planner<'_> {
             step_nm: self.step_nm,
         };
         let (path, mid_lines) = passage::through_gaps(&path, &self.index, params);
-        let mut mode = guide_mode(path, leave);
-        if let Mode::Guide {
-            cum, exact, path, ..
-        } = &mut mode
-        {
-            // From the leg before the entry to the leg after the exit: the ship is on the
-            // path by the entry, and leaves the narrow part along the path.
-            let last = cum.len() - 1;
-            exact.extend(mid_lines.iter().map(|&i| {
-                (
-                    cum[i.saturating_sub(1)],
-                    cum[(i + 2).min(last)],
-                    path[i],
-                    path[i + 1],
-                )
-            }));
+        let cum = passage::arc_lengths(&path);
+        // From the leg before the entry to the leg after the exit: the ship is on the path
+        // by the entry, and leaves the narrow part along the path.
+        let last = cum.len() - 1;
+        let exact = mid_lines
+            .iter()
+            .map(|&i| Passage {
+                from_nm: cum[i.saturating_sub(1)],
+                to_nm: cum[(i + 2).min(last)],
+                entry: path[i],
+                exit: path[i + 1],
+            })
+            .collect();
+        Mode::Guide {
+            path,
+            cum,
+            progress_nm: 0.0,
+            leave,
+            exact,
         }
-        mode
-    }
-}
-
-fn guide_mode(path: Vec<Vec2>, leave: Option<(Vec2, f64)>) -> Mode {
-    let mut cum = Vec::with_capacity(path.len());
-    let mut acc = 0.0;
-    cum.push(0.0);
-    for w in path.windows(2) {
-        acc += w[0].distance(w[1]);
-        cum.push(acc);
-    }
-    Mode::Guide {
-        path,
-        cum,
-        progress_nm: 0.0,
-        leave,
-        exact: Vec::new(),
     }
 }
 

@@ -197,6 +197,18 @@ pub(super) fn through_gaps(
     (out, mid_lines)
 }
 
+/// The arc length of each of `path`'s points from its first, Nm.
+pub(super) fn arc_lengths(path: &[Vec2]) -> Vec<f64> {
+    let mut acc = 0.0;
+    let mut out = Vec::with_capacity(path.len());
+    out.push(0.0);
+    for w in path.windows(2) {
+        acc += w[0].distance(w[1]);
+        out.push(acc);
+    }
+    out
+}
+
 /// The point of `path` ahead of arc length `from_nm` that is exactly `step_nm` from `p`
 /// (where the circle of that radius about `p` leaves the path), or the path's end when
 /// it is nearer. A ship on the path that steps to it stays on the path: fixed-length
@@ -335,16 +347,6 @@ mod tests {
     use super::*;
     use crate::obstacle::{Circle, Obstacle};
 
-    fn cum(path: &[Vec2]) -> Vec<f64> {
-        let mut acc = 0.0;
-        let mut out = vec![0.0];
-        for w in path.windows(2) {
-            acc += w[0].distance(w[1]);
-            out.push(acc);
-        }
-        out
-    }
-
     #[test]
     fn a_turn_limited_ship_lands_on_a_line_exactly() {
         // Heading north-east, 2 Nm west of a line running north; 10° a step at most.
@@ -369,7 +371,7 @@ mod tests {
     #[test]
     fn chord_points_stay_on_the_path() {
         let path = [Vec2::ZERO, Vec2::new(0.0, 1.0), Vec2::new(1.0, 1.0)];
-        let c = cum(&path);
+        let c = arc_lengths(&path);
         let q = chord_point(&path, &c, Vec2::ZERO, 0.0, 0.5);
         assert!((q - Vec2::new(0.0, 0.5)).norm() < 1e-12);
         // Across the corner: on the second leg, at exactly 0.5 from the ship.
