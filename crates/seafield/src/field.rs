@@ -19,8 +19,11 @@ use crate::index::ObstacleIndex;
 use crate::model::{PlannerConfig, RepulsionFrom, Scenario};
 use crate::obstacle::Nearest;
 
-/// Largest repulsion magnitude: stands in for the infinite force at ρ = 0.
-pub const MAX_REPULSION: f64 = 1e12;
+/// The repulsion saturates at ρ = this fraction of ρ0: its value there stands in for the
+/// infinite force at ρ = 0. A fraction, not a distance, so that the field has the same
+/// shape at every scale (a scenario in metres or in micrometres of Nm); with the default
+/// ρ0 = 0.5 Nm and ko = 1 the cap is about 8·10¹²·ko.
+pub const SATURATION_RHO_RELATIVE: f64 = 1e-4;
 
 /// The field's coefficients, derived once from a [`PlannerConfig`].
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -63,12 +66,9 @@ impl FieldParams {
         if clearance_nm >= self.detection_range_nm {
             return 0.0;
         }
-        let rho = clearance_nm - self.offset_nm;
         let rho0 = self.detection_range_nm - self.offset_nm;
-        if rho <= 0.0 {
-            return MAX_REPULSION;
-        }
-        (self.ko * (1.0 / rho - 1.0 / rho0) / (rho * rho)).min(MAX_REPULSION)
+        let rho = (clearance_nm - self.offset_nm).max(SATURATION_RHO_RELATIVE * rho0);
+        self.ko * (1.0 / rho - 1.0 / rho0) / (rho * rho)
     }
 
     /// Repulsive force at `p` from an obstacle whose nearest point is `nearest`.
@@ -308,7 +308,19 @@ mod tests {
         });
         // clearance 1.25: rho = 0.25, rho0 = 0.5: 1 * (4 - 2) / 0.0625 = 32.
         assert!((f.repulsion_magnitude(1.25) - 32.0).abs() < 1e-9);
-        assert_eq!(f.repulsion_magnitude(1.0), MAX_REPULSION);
+        // At and inside the safety distance it saturates at rho = 1e-4 * rho0, whatever
+        // the scale: 1 * (2e4 - 2) / 2.5e-9.
+        let cap = (1.0 / 5e-5 - 2.0) / 2.5e-9;
+        assert!((f.repulsion_magnitude(1.0) / cap - 1.0).abs() < 1e-12);
+        assert_eq!(f.repulsion_magnitude(1.0), f.repulsion_magnitude(0.5));
+        let micro = FieldParams {
+            detection_range_nm: 1.5e-6,
+            offset_nm: 1e-6,
+            ..f
+        };
+        // Scaled by 1e-6, every repulsion scales by exactly 1e18: the same field.
+        let ratio = micro.repulsion_magnitude(1.0e-6) / f.repulsion_magnitude(1.0);
+        assert!((ratio / 1e18 - 1.0).abs() < 1e-9, "{ratio}");
         assert_eq!(f.repulsive_potential(0.9), f64::INFINITY);
     }
 }
