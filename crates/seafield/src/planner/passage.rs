@@ -108,6 +108,38 @@ fn gap_on(a: Vec2, b: Vec2, prims: &[Primitive], band_nm: f64) -> Option<Gap> {
     best
 }
 
+/// Most points tried along one leg of the path for where it may leave for a passage's
+/// entry (one per step of the leg's length).
+const LEG_SAMPLES: usize = 16;
+
+/// Where `path` may leave for a passage's `entry` without doubling back: the earliest
+/// vertex, or else the earliest point along a leg long enough to sample (a few steps),
+/// whose leg to the entry is clear and turns onto the mid-line (direction `along`) by an
+/// angle whose cosine is at least `min_cos`. A point past the entry (the guide's corner at the neck) would send a
+/// turn-limited ship back round in a loop it may have no room for. The index of the
+/// vertex and, for a point along its leg, the point.
+fn leave_before(
+    path: &[Vec2],
+    entry: Vec2,
+    along: Vec2,
+    min_cos: f64,
+    step_nm: f64,
+    clear: impl Fn(Vec2, Vec2) -> bool,
+) -> Option<(usize, Option<Vec2>)> {
+    let sees = |q: Vec2| (entry - q).dot(along) >= min_cos * entry.distance(q) && clear(q, entry);
+    path.iter().enumerate().find_map(|(b, &v)| {
+        if sees(v) {
+            return Some((b, None));
+        }
+        let next = *path.get(b + 1)?;
+        let n = ((v.distance(next) / step_nm) as usize).min(LEG_SAMPLES);
+        (1..n)
+            .map(|k| v + (next - v) * (k as f64 / n as f64))
+            .find(|&q| sees(q))
+            .map(|q| (b, Some(q)))
+    })
+}
+
 /// Settings of [`through_gaps`].
 #[derive(Clone, Copy, Debug)]
 pub(super) struct PassageParams {
@@ -158,34 +190,63 @@ pub(super) fn through_gaps(
         });
         let mut next = i + 1;
         if let Some(g) = gap {
-            'sizes: for k in [1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0] {
-                let half = k * p.step_nm.max(p.band_nm);
-                let (entry, exit) = (g.mid - g.along * half, g.mid + g.along * half);
-                if !(roomy(entry) && roomy(exit) && clear(entry, exit)) {
-                    continue;
-                }
-                // Leave the path at its earliest point (within a window) that sees the
-                // entry, and rejoin it at the last one the exit sees: a path that wraps
-                // round one side of the gap is cut short on both sides.
-                // Never back into the passage before: from its exit on.
-                let first_back = out
-                    .len()
-                    .saturating_sub(p.rejoin_window)
-                    .max(mid_lines.last().map_or(0, |&m| m + 1));
-                let Some(leave) = (first_back..out.len()).find(|&b| clear(out[b], entry)) else {
-                    continue;
-                };
-                let last = (i + p.rejoin_window).min(path.len() - 1);
-                if let Some(j) = (i + 1..=last).rev().find(|&j| clear(exit, path[j])) {
-                    out.truncate(leave + 1);
-                    passed.push(g.mid);
-                    mid_lines.push(out.len());
-                    out.extend([entry, exit]);
-                    if path[j] != exit {
-                        out.push(path[j]);
+            // Never back into the passage before: from its exit on.
+            let floor = mid_lines.last().map_or(0, |&m| m + 1);
+            // First a way onto the mid-line that does not double back (from any earlier
+            // point of the path, or a point along one of its long legs); only then the
+            // earliest point within the window that sees the entry at all, which a ship
+            // without a turn limit can always follow.
+            // A turn-limited ship lines up best after a small turn: turns of at most 45°
+            // first, then of at most 120°.
+            'passes: for strict in [Some(45.0_f64), Some(120.0), None] {
+                for k in [1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0] {
+                    let half = k * p.step_nm.max(p.band_nm);
+                    let (entry, exit) = (g.mid - g.along * half, g.mid + g.along * half);
+                    if !(roomy(entry) && roomy(exit) && clear(entry, exit)) {
+                        continue;
                     }
-                    next = j;
-                    break 'sizes;
+                    let leave = if let Some(turn_deg) = strict {
+                        let cos = turn_deg.to_radians().cos();
+                        leave_before(&out[floor..], entry, g.along, cos, p.step_nm, clear)
+                            .map(|(b, q)| (b + floor, q))
+                    } else {
+                        let first_back = out.len().saturating_sub(p.rejoin_window).max(floor);
+                        (first_back..out.len())
+                            .find(|&b| clear(out[b], entry))
+                            .map(|b| (b, None))
+                    };
+                    let Some((leave, on_leg)) = leave else {
+                        continue;
+                    };
+                    // Rejoin the path at the last point the exit sees (a path that wraps
+                    // round one side of the gap is cut short): in the strict passes the
+                    // last of all that the mid-line runs on to without turning back,
+                    // else the last within a window.
+                    let rejoin = match strict {
+                        Some(turn_deg) => {
+                            let cos = turn_deg.to_radians().cos();
+                            (i + 1..path.len()).rev().find(|&j| {
+                                (path[j] - exit).dot(g.along) >= cos * exit.distance(path[j])
+                                    && clear(exit, path[j])
+                            })
+                        }
+                        None => {
+                            let last = (i + p.rejoin_window).min(path.len() - 1);
+                            (i + 1..=last).rev().find(|&j| clear(exit, path[j]))
+                        }
+                    };
+                    if let Some(j) = rejoin {
+                        out.truncate(leave + 1);
+                        out.extend(on_leg);
+                        passed.push(g.mid);
+                        mid_lines.push(out.len());
+                        out.extend([entry, exit]);
+                        if path[j] != exit {
+                            out.push(path[j]);
+                        }
+                        next = j;
+                        break 'passes;
+                    }
                 }
             }
         }
@@ -419,6 +480,56 @@ mod tests {
                 .map(|o| o.segment_clearance_nm(w[0], w[1]))
                 .fold(f64::INFINITY, f64::min);
             assert!(c >= 1.0, "{w:?}: {c}");
+        }
+    }
+
+    #[test]
+    fn a_guide_turning_at_the_neck_is_not_followed_back() {
+        // The guide's path turns at the neck of a gap 2.00002 Nm wide (its proof level
+        // lets it): whatever the turn, the path taken sails north through the mid-line
+        // (x = 0) and never back south, with every leg clear of the safety distance.
+        let r = 0.5;
+        let half = 1.00001 + r;
+        let obstacles = vec![
+            Obstacle::Circle(Circle {
+                center: Vec2::new(-half, 0.0),
+                radius_nm: r,
+            }),
+            Obstacle::Circle(Circle {
+                center: Vec2::new(half, 0.0),
+                radius_nm: r,
+            }),
+        ];
+        let index = ObstacleIndex::new(&obstacles);
+        let p = PassageParams {
+            clear_nm: 1.0 + 1e-9,
+            band_nm: 0.6,
+            step_nm: 0.1,
+            rejoin_window: 48,
+        };
+        for a_in in [-60.0, -30.0, 0.0, 20.0, 50.0_f64] {
+            for a_out in [-50.0, -10.0, 0.0, 35.0, 60.0_f64] {
+                let (ui, uo) = (course_to_unit(a_in), course_to_unit(a_out));
+                // The neck is the guide's only corner, as a shortest path has it.
+                let path = [ui * -8.0, Vec2::ZERO, uo * 8.0];
+                let (out, mid_lines) = through_gaps(&path, &index, p);
+                assert_eq!(mid_lines.len(), 1, "{a_in} {a_out}: {out:?}");
+                let m = mid_lines[0];
+                assert!(
+                    out[m].x.abs() < 1e-9 && out[m + 1].x.abs() < 1e-9,
+                    "{out:?}"
+                );
+                assert!(out[m].y < 0.0 && out[m + 1].y > 0.0, "{out:?}");
+                for w in out.windows(2) {
+                    assert!(w[1].y > w[0].y, "{a_in} {a_out}: doubles back: {out:?}");
+                    let c = obstacles
+                        .iter()
+                        .map(|o| o.segment_clearance_nm(w[0], w[1]))
+                        .fold(f64::INFINITY, f64::min);
+                    assert!(c >= 1.0, "{w:?}: {c}");
+                }
+                assert_eq!((out[0], *out.last().unwrap()), (path[0], path[2]));
+            }
         }
     }
 
