@@ -451,6 +451,10 @@ impl Scenario {
         validate_colregs(&self.colregs)?;
         let safety = self.planner.safety_distance_nm;
         let start = s.position;
+        // A start on the safety boundary is accepted, also when its clearance computes a
+        // rounding error below it (a scenario scaled up from one on the boundary); one a
+        // billionth of a Nm inside is not.
+        let rounding = 64.0 * f64::EPSILON * (start.x.abs().max(start.y.abs()) + safety);
         for (i, o) in self.obstacles.iter().enumerate() {
             let c = o.clearance_nm(start);
             if c == 0.0 {
@@ -460,7 +464,7 @@ impl Scenario {
                     format!("is inside obstacles[{i}]"),
                 ));
             }
-            if c < safety {
+            if c < safety - rounding {
                 return Err(bad(
                     "ship.position",
                     fmt_point(start),

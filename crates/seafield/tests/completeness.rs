@@ -13,8 +13,12 @@ use seafield::{Outcome, Planner};
 const SEEDS: u64 = 80;
 
 fn check_feasible(category: Category) {
+    check_seeds(category, 0..SEEDS);
+}
+
+fn check_seeds(category: Category, seeds: impl IntoIterator<Item = u64>) {
     let mut failures = Vec::new();
-    for seed in 0..SEEDS {
+    for seed in seeds {
         let g = generate(category, seed);
         assert_eq!(g.feasibility, Feasibility::Feasible);
         let s = &g.scenario;
@@ -42,6 +46,104 @@ fn check_feasible(category: Category) {
         "{}: not reached: {failures:#?}",
         category.name()
     );
+}
+
+/// Scenarios `seafield bench` once found stuck, each for a cause of its own (fixed since):
+/// a micro-scale field (safety 1e-6 Nm) whose repulsion saturated at an absolute cap, and
+/// a guide turning at a gap's neck, which the mid-line's entry (or exit) then doubled back
+/// to, a loop a turn-limited ship had no room for.
+#[test]
+fn scenarios_once_found_stuck_are_reached_safely() {
+    check_seeds(
+        Category::BoundaryStart,
+        [10163350771913263225, 10330347636466102191],
+    );
+    check_seeds(
+        Category::OffsetGap,
+        [
+            16186665224540095697,
+            8793134244422449812,
+            9227898385117312003,
+        ],
+    );
+}
+
+/// `s` with every length (and time) multiplied by `k`, and the repulsion by k⁴ so that
+/// the field keeps its shape (attraction grows as k, Khatib's repulsion falls as k⁻³).
+fn scaled(s: &seafield::Scenario, k: f64) -> seafield::Scenario {
+    use seafield::obstacle::{Circle, Obstacle, Polygon, Polyline};
+    let mut t = s.clone();
+    t.ship.position = s.ship.position * k;
+    t.ship.max_turn_rate_deg_per_min = s.ship.max_turn_rate_deg_per_min.map(|r| r / k);
+    t.goal.position = s.goal.position * k;
+    t.goal.radius_nm = s.goal.radius_nm * k;
+    t.planner.detection_range_nm *= k;
+    t.planner.safety_distance_nm *= k;
+    t.planner.time_step_s *= k;
+    t.planner.repulsion *= k.powi(4);
+    let ring = |v: &[seafield::Vec2]| v.iter().map(|&p| p * k).collect::<Vec<_>>();
+    t.obstacles = s
+        .obstacles
+        .iter()
+        .map(|o| match o {
+            Obstacle::Circle(c) => Obstacle::Circle(Circle {
+                center: c.center * k,
+                radius_nm: c.radius_nm * k,
+            }),
+            Obstacle::Polygon(p) => Obstacle::Polygon(Polygon::with_holes(
+                ring(p.vertices()),
+                p.holes().iter().map(|h| ring(h.vertices())).collect(),
+            )),
+            Obstacle::Line(l) => {
+                Obstacle::Line(Polyline::new(l.points().iter().map(|&p| p * k).collect()))
+            }
+        })
+        .collect();
+    t
+}
+
+/// A micro-scale scenario (safety distance 1e-6 Nm) is planned as its full-size image
+/// is: nothing in the planner is a fixed distance that the small one would find huge or
+/// the large one tiny. Both are reached safely, by routes of about the same length (their
+/// starts lie on the safety boundary, where a rounding error may change the first
+/// steps); the first seed's routes are the same step for step, a millionth the size.
+#[test]
+fn a_micro_scale_scenario_is_planned_as_its_full_size_image() {
+    for (seed, same_steps) in [(1582, true), (10163350771913263225, false)] {
+        let micro = generate(Category::BoundaryStart, seed).scenario;
+        assert!(micro.planner.safety_distance_nm < 1e-5);
+        let k = 1.0 / micro.planner.safety_distance_nm;
+        let big = scaled(&micro, k);
+        let a = Planner::new(&micro).unwrap().plan();
+        let b = Planner::new(&big).unwrap().plan();
+        for (s, p) in [(&micro, &a), (&big, &b)] {
+            assert!(p.outcome.is_reached(), "seed {seed}: {:?}", p.outcome);
+            let c = route_clearance(&p.points, &s.obstacles);
+            let safety = s.planner.safety_distance_nm;
+            assert!(
+                c >= safety * (1.0 - 1e-9),
+                "seed {seed}: {c} below {safety}"
+            );
+        }
+        let len = |p: &seafield::Plan| {
+            p.points
+                .windows(2)
+                .map(|w| w[0].position.distance(w[1].position))
+                .sum::<f64>()
+        };
+        let ratio = len(&a) * k / len(&b);
+        assert!(
+            (0.8..1.25).contains(&ratio),
+            "seed {seed}: length ratio {ratio}"
+        );
+        if same_steps {
+            assert_eq!(a.points.len(), b.points.len(), "seed {seed}");
+            for (p, q) in a.points.iter().zip(&b.points) {
+                let (p, q) = (p.position * k, q.position);
+                assert!(p.distance(q) < 1e-6, "seed {seed}: {p:?} against {q:?}");
+            }
+        }
+    }
 }
 
 #[test]

@@ -94,6 +94,8 @@ pub struct Planner<'a> {
     guide: std::sync::OnceLock<Guides>,
     /// Radius of the local guide built at a stall, Nm.
     local_radius_nm: f64,
+    /// The scenario's `length_scale`: how much lengths at sea scale shrink for it.
+    length_scale: f64,
     /// Clearance kept above the safety distance by every checked step, Nm: relative to the
     /// scenario's scale ([`PlannerOptions::clearance_slack`] of the safety distance or the
     /// step, whichever is larger) plus a few rounding units of its coordinates.
@@ -148,9 +150,10 @@ impl<'a> Planner<'a> {
             Some(d) => step_nm / (2.0 * (d.to_radians() / 2.0).sin()),
             None => 0.0,
         };
+        let scale = length_scale(scenario);
         // Straight runs of up to a few Nm, for turn-limited ships in channels.
         let straight_run = match max_turn_deg {
-            Some(_) => ((options.straight_run_nm / step_nm).ceil() as usize).clamp(1, 400),
+            Some(_) => ((options.straight_run_nm * scale / step_nm).ceil() as usize).clamp(1, 400),
             None => 0,
         };
         let reach_nm = cfg.detection_range_nm.max(
@@ -175,8 +178,9 @@ impl<'a> Planner<'a> {
             straight_run,
             guide: std::sync::OnceLock::new(),
             local_radius_nm: (6.0 * cfg.detection_range_nm + 4.0 * orbit_radius_nm)
-                .max(options.local_radius_min_nm),
+                .max(options.local_radius_min_nm * scale),
             slack_nm,
+            length_scale: scale,
             target: scenario.goal_safe_point().unwrap_or(scenario.goal.position),
             vessels: scenario
                 .vessels
@@ -244,6 +248,7 @@ impl<'a> Planner<'a> {
         clearances.push((s * (1.0 - self.options.guide_slack)).max(0.0));
         Guides {
             safety_nm: s,
+            length_scale: self.length_scale,
             wide_detour: self.options.wide_detour,
             obstacles: obstacles.to_vec(),
             levels: clearances
@@ -465,10 +470,28 @@ enum Prefer {
     Narrow,
 }
 
+/// How much the planner's lengths in Nm at sea scale ([`PlannerOptions`]) shrink for
+/// `scenario`: 1 unless both its safety distance and a 25th of its start-to-goal distance
+/// are below 1 Nm, else the larger of the two, in Nm. A scenario drawn at a millionth of
+/// the scale (and with a repulsion scaled to match) is then planned step for step as the
+/// full-size one: the radius of a local guide, the straight run of a turn-limited ship,
+/// a manoeuvre's horizon are parts of the scene, not fixed distances.
+fn length_scale(scenario: &Scenario) -> f64 {
+    let span = scenario.ship.position.distance(scenario.goal.position) / 25.0;
+    let scale = scenario.planner.safety_distance_nm.max(span).min(1.0);
+    if scale.is_finite() && scale > 0.0 {
+        scale
+    } else {
+        1.0
+    }
+}
+
 /// The guides of a set of obstacles at decreasing clearances: see [`Planner::guides`].
 #[derive(Debug)]
 struct Guides {
     safety_nm: f64,
+    /// The scenario's `length_scale`, for the wide guide's detour.
+    length_scale: f64,
     /// [`PlannerOptions::wide_detour`].
     wide_detour: f64,
     obstacles: Vec<crate::obstacle::Obstacle>,
@@ -502,13 +525,15 @@ impl Guides {
                 let straight = from.distance(to);
                 if wide
                     .length_nm()
-                    .is_some_and(|w| w <= self.wide_detour * straight + 1.0)
+                    .is_some_and(|w| w <= self.wide_detour * straight + self.length_scale)
                 {
                     return (wide, true);
                 }
                 let narrow = level(1);
                 return match (wide.length_nm(), narrow.length_nm()) {
-                    (Some(w), Some(n)) if w > self.wide_detour * n + 1.0 => (narrow, false),
+                    (Some(w), Some(n)) if w > self.wide_detour * n + self.length_scale => {
+                        (narrow, false)
+                    }
                     _ => (wide, true),
                 };
             }

@@ -33,6 +33,11 @@ pub struct PlannerOptions {
     /// at exactly the safety distance is never inside its inflated shapes; its
     /// "unreachable" is the proof that no route keeps the safety distance. Default 2e-3.
     pub guide_slack: f64,
+    /// Lengths here are in Nm at sea scale: for a scenario whose safety distance and
+    /// start-to-goal distance are both small (drawn in metres, or in micrometres of a Nm)
+    /// they shrink with it: they are multiplied by the larger of the safety distance and
+    /// a 25th of the start-to-goal distance, when both are below 1 Nm.
+    ///
     /// The longest straight run to a safe orbit that makes a turn-limited ship's state
     /// safe (channels narrower than a turning circle), Nm; at most 400 steps. Default 8.
     pub straight_run_nm: f64,

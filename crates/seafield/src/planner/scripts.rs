@@ -44,7 +44,7 @@ impl Steps<'_, '_> {
             GuidePath::Unreachable { .. } => vec![self.position, pl.target],
         };
         let horizon = match pl.max_turn_deg {
-            Some(_) => pl.options.maneuver_horizon_nm + 4.0 * pl.orbit_radius_nm,
+            Some(_) => pl.options.maneuver_horizon_nm * pl.length_scale + 4.0 * pl.orbit_radius_nm,
             None => (40.0 * pl.step_nm).max(2.0 * pl.scenario.planner.detection_range_nm),
         };
         let total: f64 = path.windows(2).map(|w| w[0].distance(w[1])).sum();
