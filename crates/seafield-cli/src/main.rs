@@ -591,10 +591,15 @@ fn vessel_breach_line(file: &str, plan: &Plan) -> Option<String> {
     ))
 }
 
-/// Seconds as `1 h 02 min 05 s`, `37 min 30 s`, `45 s`.
+/// Seconds as `1 h 02 min 05 s`, `37 min 30 s`, `45 s`; under a second (a scenario at
+/// a tiny scale) with three significant digits, `0.00417 s`.
 fn duration(s: f64) -> String {
     if !s.is_finite() || s < 0.0 {
         return format!("{s} s");
+    }
+    if s > 0.0 && s < 0.5 {
+        let decimals = (2.0 - s.log10().floor()).clamp(0.0, 20.0) as usize;
+        return format!("{s:.decimals$} s");
     }
     let total = s.round() as u64;
     let (h, m, sec) = (total / 3600, total / 60 % 60, total % 60);
@@ -624,17 +629,20 @@ fn summary(
         m.steps,
         duration(m.duration_s)
     );
-    s += &format!("  length {:.3} Nm", m.path_length_nm);
-    if let Some(g) = plan.guide_length_nm().filter(|&g| g > 0.0) {
-        s += &format!(" (shortest safe {g:.3} Nm)");
-    }
     let safety = framed.map_or(scenario.planner.safety_distance_nm, |f| {
         f.earth.planner.safety_distance_nm
     });
+    // Three decimals of the safety distance's own scale: a route in micrometres of a
+    // Nm does not print as 0.000.
+    let d = (3.0 - safety.log10().floor()).clamp(3.0, 17.0) as usize;
+    s += &format!("  length {:.d$} Nm", m.path_length_nm);
+    if let Some(g) = plan.guide_length_nm().filter(|&g| g > 0.0) {
+        s += &format!(" (shortest safe {g:.d$} Nm)");
+    }
     match m.min_clearance {
         Some(c) => {
             s += &format!(
-                ", min clearance {:.3} Nm to obstacles[{}] (safety distance {safety} Nm)\n",
+                ", min clearance {:.d$} Nm to obstacles[{}] (safety distance {safety} Nm)\n",
                 c.clearance_nm, c.obstacle
             )
         }
@@ -664,6 +672,9 @@ mod tests {
         assert_eq!(duration(45.0), "45 s");
         assert_eq!(duration(2250.0), "37 min 30 s");
         assert_eq!(duration(3725.0), "1 h 02 min 05 s");
+        assert_eq!(duration(0.00417), "0.00417 s");
+        assert_eq!(duration(0.3), "0.300 s");
+        assert_eq!(duration(0.0), "0 s");
     }
 
     #[test]

@@ -82,7 +82,11 @@ pub(crate) fn core_extent(s: &Scenario, plan: &Plan) -> BBox {
 pub(crate) fn data_extent(s: &Scenario, plan: &Plan) -> BBox {
     let core = core_extent(s, plan);
     let det = detection_range(s);
-    let size = core.width().max(core.height()).max(1.0);
+    // The smallest figure shows a few safety distances: a scale of the scenario's own, so
+    // that a scenario drawn in micrometres is not a dot in a 0.2 Nm frame.
+    let unit = det.max(safety_distance(s));
+    let unit = if unit > 0.0 { unit } else { 1.0 };
+    let size = core.width().max(core.height()).max(unit);
     let mut ext = core;
     if s.obstacles.len() <= EXTENT_OBSTACLE_LIMIT {
         // "Near": within one route size (and at least two detection ranges) of the core.
@@ -96,8 +100,8 @@ pub(crate) fn data_extent(s: &Scenario, plan: &Plan) -> BBox {
     } else {
         ext = ext.expand(det);
     }
-    let size = ext.width().max(ext.height()).max(1.0);
-    ext.expand(0.04 * size + 0.1)
+    let size = ext.width().max(ext.height()).max(unit);
+    ext.expand(0.04 * size + 0.1 * unit)
 }
 
 /// The mapping from Nm to the plotting area, with one scale for both axes.
