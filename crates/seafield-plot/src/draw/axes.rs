@@ -72,12 +72,18 @@ pub(super) fn draw_axes(
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::draw::style::quantity;
 
     #[test]
     fn numbers_and_steps() {
         assert_eq!(num(1.0, 2), "1");
         assert_eq!(num(1.25, 2), "1.25");
         assert_eq!(num(-0.0001, 2), "0");
+        assert_eq!(quantity(1e-6, 2), "0.000001");
+        assert_eq!(quantity(2.5527e-5, 2), "0.000026");
+        assert_eq!(quantity(0.5, 2), "0.5");
+        assert_eq!(quantity(0.25, 2), "0.25");
+        assert_eq!(quantity(12.345, 2), "12.35");
         assert_eq!(nice_step(0.7), 1.0);
         assert_eq!(nice_step(1.2), 2.0);
         assert_eq!(nice_step(3.0), 5.0);

@@ -4,7 +4,7 @@ use super::markers::{draw_diamond, draw_ship};
 use super::occupancy::Occupancy;
 use super::style::{
     DETECTION, DETECTION_ON_FIELD, ESCAPE, GOAL, GUIDE, INK, LAND, LAND_EDGE, MUTED, ROUTE, SAFETY,
-    SAFETY_ON_FIELD, Scale, num, text, text_size, vessel_colour,
+    SAFETY_ON_FIELD, Scale, quantity, text, text_size, vessel_colour,
 };
 use super::ticks::{duration_label, tick_interval_min};
 use super::{Area, err};
@@ -71,7 +71,7 @@ pub(super) fn draw_legend(
         if safety > 0.0 {
             entries.push((
                 Swatch::Dashed(if opts.field { SAFETY_ON_FIELD } else { SAFETY }),
-                format!("safety distance ({} Nm)", num(safety, 2)),
+                format!("safety distance ({} Nm)", quantity(safety, 2)),
             ));
         }
         if det > 0.0 {
@@ -84,14 +84,14 @@ pub(super) fn draw_legend(
                     },
                     k.w(1.0),
                 ),
-                format!("detection range ({} Nm)", num(det, 2)),
+                format!("detection range ({} Nm)", quantity(det, 2)),
             ));
         }
     }
     entries.push((Swatch::Ship, "start".into()));
     entries.push((
         Swatch::Goal,
-        format!("goal (d1 = {} Nm)", num(scenario.goal.radius_nm, 2)),
+        format!("goal (d1 = {} Nm)", quantity(scenario.goal.radius_nm, 2)),
     ));
     if !plan.escapes.is_empty() {
         let mut names: Vec<&str> = plan.escapes.iter().map(|e| e.strategy.name()).collect();
@@ -106,7 +106,10 @@ pub(super) fn draw_legend(
     if let Some(safety) = shown.vessel_rings {
         entries.push((
             Swatch::Cpa,
-            format!("CPA: DCPA, vessel ring {} Nm + its radius", num(safety, 2)),
+            format!(
+                "CPA: DCPA, vessel ring {} Nm + its radius",
+                quantity(safety, 2)
+            ),
         ));
     }
     if shown.guide {

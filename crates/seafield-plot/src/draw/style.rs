@@ -105,6 +105,18 @@ pub(super) fn num(v: f64, dec: usize) -> String {
     if s == "-0" { "0".into() } else { s }
 }
 
+/// A quantity (not an axis tick) with `dec` decimals, or with `dec` significant digits
+/// when it is below 1: a safety distance of 1e-6 Nm is "0.000001", not "0".
+pub(super) fn quantity(v: f64, dec: usize) -> String {
+    let a = v.abs();
+    if a > 0.0 && a < 1.0 && a.is_finite() {
+        let lead = (-a.log10().floor()) as usize;
+        num(v, (dec + lead - 1).min(17))
+    } else {
+        num(v, dec)
+    }
+}
+
 /// Cuts `s` with an ellipsis until it fits `max_w` pixels.
 pub(super) fn fit(area: &Area, s: &str, style: &TextStyle, max_w: i32) -> String {
     if text_size(area, s, style).0 <= max_w {

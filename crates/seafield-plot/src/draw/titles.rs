@@ -1,6 +1,6 @@
 //! The title, subtitle, note and north arrow above and on the chart.
 
-use super::style::{INK, MUTED, Scale, fit, num, text, text_size};
+use super::style::{INK, MUTED, Scale, fit, quantity, text, text_size};
 use super::ticks::duration_label;
 use super::{Area, Px, err};
 use crate::geom;
@@ -52,15 +52,15 @@ pub(crate) fn title_of(scenario: &Scenario, opts: &PlotOptions) -> String {
 /// The status line: outcome, length, duration, smallest clearance.
 fn subtitle(scenario: &Scenario, plan: &Plan, m: &RouteMetrics) -> Vec<String> {
     let mut parts = vec![plan.outcome.status().replace('_', " ")];
-    parts.push(format!("length {} Nm", num(m.path_length_nm, 2)));
+    parts.push(format!("length {} Nm", quantity(m.path_length_nm, 2)));
     if m.duration_s > 0.0 {
         parts.push(duration_label(m.duration_s));
     }
     if let Some(c) = m.min_clearance {
         let safety = view::safety_distance(scenario);
-        let mut s = format!("min clearance {} Nm", num(c.clearance_nm, 2));
+        let mut s = format!("min clearance {} Nm", quantity(c.clearance_nm, 2));
         if c.clearance_nm + 1e-9 < safety {
-            s.push_str(&format!(" < safety {} Nm", num(safety, 2)));
+            s.push_str(&format!(" < safety {} Nm", quantity(safety, 2)));
         }
         parts.push(s);
     }
