@@ -962,6 +962,12 @@ impl Planner<'_> {
         let params = passage::PassageParams {
             clear_nm: self.safety_nm() + self.slack_nm,
             band_nm: self.step_nm + self.orbit_radius_nm,
+            room_nm: if self.max_turn_deg.is_some() {
+                2.0 * self.step_nm + self.orbit_radius_nm
+            } else {
+                self.step_nm
+            },
+            corners: self.max_turn_deg.is_none() && self.safety_nm() >= self.step_nm,
             step_nm: self.step_nm,
             rejoin_window: self.options.rejoin_window,
         };

@@ -150,6 +150,13 @@ pub(super) struct PassageParams {
     pub band_nm: f64,
     /// The ship's step, Nm: the shortest distance from the neck to enter the mid-line.
     pub step_nm: f64,
+    /// The clearance beyond `clear_nm` that a mid-line's entry and exit need, Nm: a step,
+    /// for the chord that cuts the corner there; for a turn-limited ship also a turning
+    /// radius and a step, to turn onto the line.
+    pub room_nm: f64,
+    /// An entry or exit without that room will do when the chord across its corner is
+    /// clear: for a ship without a turn limit, whose safety distance is at least a step.
+    pub corners: bool,
     /// How many path vertices before a gap's entry, and after its exit, may be cut short
     /// ([`super::PlannerOptions::rejoin_window`]).
     pub rejoin_window: usize,
@@ -172,7 +179,19 @@ pub(super) fn through_gaps(
     let roomy = |q: Vec2| {
         index
             .nearest(q)
-            .is_none_or(|c| c.clearance_nm >= p.clear_nm + p.band_nm + p.step_nm)
+            .is_none_or(|c| c.clearance_nm >= p.clear_nm + p.room_nm)
+    };
+    // The chord a ship cuts across the corner at `v` (from `a`, on to `b`), from a step
+    // before it to a step after: clear, it leaves no room inside the corner for an
+    // obstacle inflated by the safety distance, when that is at least a step.
+    let corner = |a: Vec2, v: Vec2, b: Vec2| {
+        let back = (a - v)
+            .normalized()
+            .map_or(v, |d| v + d * p.step_nm.min(a.distance(v)));
+        let on = (b - v)
+            .normalized()
+            .map_or(v, |d| v + d * p.step_nm.min(b.distance(v)));
+        clear(back, on)
     };
     let mut out = vec![first];
     let mut prims = Vec::new();
@@ -198,56 +217,79 @@ pub(super) fn through_gaps(
             // without a turn limit can always follow.
             // A turn-limited ship lines up best after a small turn: turns of at most 45°
             // first, then of at most 120°.
-            'passes: for strict in [Some(45.0_f64), Some(120.0), None] {
-                for k in [1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0] {
-                    let half = k * p.step_nm.max(p.band_nm);
-                    let (entry, exit) = (g.mid - g.along * half, g.mid + g.along * half);
-                    if !(roomy(entry) && roomy(exit) && clear(entry, exit)) {
-                        continue;
+            //
+            // The entry and the exit are chosen apart, each the nearest to the neck (of
+            // sizes doubling from a step, or a step and a turning radius) that has room
+            // around it and a way on: in a dense field one side of a gap may be open and
+            // the other crowded.
+            const SIZES: [f64; 7] = [1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0];
+            let unit = p.step_nm.max(p.band_nm);
+            // Entries and exits without room at two steps from the neck at least: with a
+            // mid-line of two steps the turns onto and off it would follow each other.
+            let corners = p.corners;
+            for strict in [Some(45.0_f64), Some(120.0), None] {
+                let cos = strict.map(|t| t.to_radians().cos());
+                let leave = SIZES.iter().find_map(|&k| {
+                    let entry = g.mid - g.along * (k * unit);
+                    let room = roomy(entry);
+                    if !((room || (corners && k >= 2.0)) && clear(entry, g.mid)) {
+                        return None;
                     }
-                    let leave = if let Some(turn_deg) = strict {
-                        let cos = turn_deg.to_radians().cos();
-                        leave_before(&out[floor..], entry, g.along, cos, p.step_nm, clear)
-                            .map(|(b, q)| (b + floor, q))
-                    } else {
-                        let first_back = out.len().saturating_sub(p.rejoin_window).max(floor);
-                        (first_back..out.len())
-                            .find(|&b| clear(out[b], entry))
-                            .map(|b| (b, None))
-                    };
-                    let Some((leave, on_leg)) = leave else {
-                        continue;
-                    };
-                    // Rejoin the path at the last point the exit sees (a path that wraps
-                    // round one side of the gap is cut short): in the strict passes the
-                    // last of all that the mid-line runs on to without turning back,
-                    // else the last within a window.
-                    let rejoin = match strict {
-                        Some(turn_deg) => {
-                            let cos = turn_deg.to_radians().cos();
-                            (i + 1..path.len()).rev().find(|&j| {
-                                (path[j] - exit).dot(g.along) >= cos * exit.distance(path[j])
-                                    && clear(exit, path[j])
-                            })
+                    let leave = match cos {
+                        Some(cos) => {
+                            leave_before(&out[floor..], entry, g.along, cos, p.step_nm, clear)
+                                .map(|(b, q)| (b + floor, q))
                         }
+                        None => {
+                            let first_back = out.len().saturating_sub(p.rejoin_window).max(floor);
+                            (first_back..out.len())
+                                .find(|&b| clear(out[b], entry))
+                                .map(|b| (b, None))
+                        }
+                    };
+                    leave
+                        .filter(|&(b, q)| room || corner(q.unwrap_or(out[b]), entry, g.mid))
+                        .map(|(b, q)| (entry, b, q))
+                });
+                let Some((entry, leave, on_leg)) = leave else {
+                    continue;
+                };
+                // Rejoin the path at the last point the exit sees (a path that wraps round
+                // one side of the gap is cut short): in the strict passes the last of all
+                // that the mid-line runs on to without turning back, else the last within
+                // a window.
+                let rejoin = SIZES.iter().find_map(|&k| {
+                    let exit = g.mid + g.along * (k * unit);
+                    let room = roomy(exit);
+                    if !((room || (corners && k >= 2.0)) && clear(g.mid, exit)) {
+                        return None;
+                    }
+                    let j = match cos {
+                        Some(cos) => (i + 1..path.len()).rev().find(|&j| {
+                            (path[j] - exit).dot(g.along) >= cos * exit.distance(path[j])
+                                && clear(exit, path[j])
+                        }),
                         None => {
                             let last = (i + p.rejoin_window).min(path.len() - 1);
                             (i + 1..=last).rev().find(|&j| clear(exit, path[j]))
                         }
                     };
-                    if let Some(j) = rejoin {
-                        out.truncate(leave + 1);
-                        out.extend(on_leg);
-                        passed.push(g.mid);
-                        mid_lines.push(out.len());
-                        out.extend([entry, exit]);
-                        if path[j] != exit {
-                            out.push(path[j]);
-                        }
-                        next = j;
-                        break 'passes;
-                    }
+                    j.filter(|&j| room || corner(g.mid, exit, path[j]))
+                        .map(|j| (exit, j))
+                });
+                let Some((exit, j)) = rejoin else {
+                    continue;
+                };
+                out.truncate(leave + 1);
+                out.extend(on_leg);
+                passed.push(g.mid);
+                mid_lines.push(out.len());
+                out.extend([entry, exit]);
+                if path[j] != exit {
+                    out.push(path[j]);
                 }
+                next = j;
+                break;
             }
         }
         if next == i + 1 && out.last() != Some(&path[i + 1]) {
@@ -464,6 +506,8 @@ mod tests {
             clear_nm: 1.0 + 1e-9,
             band_nm: 0.1,
             step_nm: 1.0 / 12.0,
+            room_nm: 0.2,
+            corners: false,
             rejoin_window: 48,
         };
         let (out, mid_lines) = through_gaps(&path, &index, p);
@@ -505,6 +549,8 @@ mod tests {
             clear_nm: 1.0 + 1e-9,
             band_nm: 0.6,
             step_nm: 0.1,
+            room_nm: 0.2,
+            corners: false,
             rejoin_window: 48,
         };
         for a_in in [-60.0, -30.0, 0.0, 20.0, 50.0_f64] {
@@ -545,6 +591,8 @@ mod tests {
             clear_nm: 1.0,
             band_nm: 0.1,
             step_nm: 0.1,
+            room_nm: 0.2,
+            corners: false,
             rejoin_window: 48,
         };
         assert_eq!(through_gaps(&path, &index, p), (path.to_vec(), vec![]));
