@@ -52,7 +52,8 @@ fn check_seeds(category: Category, seeds: impl IntoIterator<Item = u64>) {
 /// a micro-scale field (safety 1e-6 Nm) whose repulsion saturated at an absolute cap, and
 /// a guide turning at a gap's neck, which the mid-line's entry (or exit) then doubled back
 /// to, a loop a turn-limited ship had no room for; gaps in a dense field with no room for
-/// an entry or an exit on one side, or on both.
+/// an entry or an exit on one side, or on both; bays whose goal a very turn-limited ship
+/// could not line up for.
 #[test]
 fn scenarios_once_found_stuck_are_reached_safely() {
     check_seeds(
@@ -60,6 +61,7 @@ fn scenarios_once_found_stuck_are_reached_safely() {
         [10163350771913263225, 10330347636466102191],
     );
     check_seeds(Category::DenseField, [1204, 1397, 2175, 5518, 9322]);
+    check_seeds(Category::Bay, [5124, 6659, 6708, 8334]);
     check_seeds(
         Category::OffsetGap,
         [

@@ -971,7 +971,17 @@ impl Planner<'_> {
             step_nm: self.step_nm,
             rejoin_window: self.options.rejoin_window,
         };
-        let (path, mid_lines) = passage::through_gaps(&path, &self.index, params);
+        let (mut path, mut mid_lines) = passage::through_gaps(&path, &self.index, params);
+        // A goal with no room to turn round it (a bay) is sailed into along a straight
+        // final approach, which a turn-limited ship lands on exactly like a mid-line.
+        if path.last() == Some(&self.target) && self.goal_is_tight() {
+            if let Some((p, entry)) =
+                passage::final_approach(&path, &mid_lines, &self.index, params)
+            {
+                path = p;
+                mid_lines.push(entry);
+            }
+        }
         let cum = passage::arc_lengths(&path);
         // From the leg before the entry to the leg after the exit: the ship is on the path
         // by the entry, and leaves the narrow part along the path.

@@ -300,6 +300,58 @@ pub(super) fn through_gaps(
     (out, mid_lines)
 }
 
+/// For a goal (the last point of `path`) with no room to turn round it: `path` with its
+/// last part replaced by a straight final approach, from an entry with room around it
+/// (as a mid-line's, [`PassageParams::room_nm`]) to the goal, and the entry's index. The
+/// approach runs along the path's last leg, or turned from it by up to 30°, the nearest
+/// such that is clear; the path leaves for the entry as for a passage (never before the
+/// exit of the last mid-line in `mid_lines`). `None` when there is none.
+pub(super) fn final_approach(
+    path: &[Vec2],
+    mid_lines: &[usize],
+    index: &ObstacleIndex<'_>,
+    p: PassageParams,
+) -> Option<(Vec<Vec2>, usize)> {
+    let n = path.len();
+    if n < 2 {
+        return None;
+    }
+    let goal = path[n - 1];
+    let base = unit_to_course_deg((goal - path[n - 2]).normalized()?);
+    let clear = |a: Vec2, b: Vec2| index.segment_nearest_below(a, b, p.clear_nm).is_none();
+    let roomy = |q: Vec2| {
+        index
+            .nearest(q)
+            .is_none_or(|c| c.clearance_nm >= p.clear_nm + p.room_nm)
+    };
+    let floor = mid_lines.last().map_or(0, |&m| m + 1).min(n - 1);
+    let unit = p.step_nm.max(p.band_nm);
+    for max_turn in [45.0_f64, 120.0] {
+        let cos = max_turn.to_radians().cos();
+        for k in 0..=30 {
+            let off = if k % 2 == 0 { k / 2 } else { -(k / 2 + 1) };
+            let u = course_to_unit(normalize_course_deg(base + 2.0 * off as f64));
+            for size in [1.0, 2.0, 4.0, 8.0, 16.0, 32.0] {
+                let entry = goal - u * (size * unit);
+                if !(roomy(entry) && clear(entry, goal)) {
+                    continue;
+                }
+                let Some((b, on_leg)) =
+                    leave_before(&path[floor..n - 1], entry, u, cos, p.step_nm, clear)
+                else {
+                    continue;
+                };
+                let mut out = path[..=floor + b].to_vec();
+                out.extend(on_leg);
+                let at = out.len();
+                out.extend([entry, goal]);
+                return Some((out, at));
+            }
+        }
+    }
+    None
+}
+
 /// The arc length of each of `path`'s points from its first, Nm.
 pub(super) fn arc_lengths(path: &[Vec2]) -> Vec<f64> {
     let mut acc = 0.0;
