@@ -70,5 +70,7 @@ pub use model::{
     EscapeStrategy, Goal, PlannerConfig, RepulsionFrom, Scenario, Ship, ValidationError, Vessel,
 };
 pub use obstacle::{Circle, Obstacle, Polygon, Polyline};
-pub use plan::{Escape, Outcome, Plan, TrajectoryPoint, VesselBreach};
+pub use plan::{
+    Endpoint, Escape, Outcome, Plan, StuckReason, TrajectoryPoint, UnreachableReason, VesselBreach,
+};
 pub use planner::{Planner, PlannerOptions, TrafficParams, plan};
