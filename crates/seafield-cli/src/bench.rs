@@ -854,7 +854,7 @@ fn evaluate(case: &Case, plan: &Plan, time: Duration) -> Row {
         feasibility: case.truth.map(Feasibility::name),
         truth_source: case.truth_source,
         status: plan.outcome.status(),
-        reason: plan.outcome.reason().map(str::to_owned),
+        reason: plan.outcome.reason(),
         steps: m.steps,
         length_nm: m.path_length_nm,
         length_ratio: seafield::metrics::length_ratio(plan, s.goal.position),

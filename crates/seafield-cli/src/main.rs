@@ -528,7 +528,7 @@ fn plan_command(args: &PlanArgs) -> Result<u8> {
         return Ok(EXIT_REACHED);
     }
     let reason = match plan.outcome.reason() {
-        Some(r) => r.to_owned(),
+        Some(r) => r,
         None => format!(
             "the goal was not reached in {} steps (planner.max_steps)",
             scenario.planner.max_steps

@@ -143,7 +143,7 @@ impl Report {
         Report {
             name: scenario.name.clone(),
             status: plan.outcome.status().to_owned(),
-            reason: plan.outcome.reason().map(str::to_owned),
+            reason: plan.outcome.reason(),
             steps: metrics.steps,
             duration_s: metrics.duration_s,
             path_length_nm: metrics.path_length_nm,
@@ -246,7 +246,7 @@ pub fn read_report<R: Read>(reader: R) -> Result<Report, serde_json::Error> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use seafield::{Escape, EscapeStrategy, Outcome, TrajectoryPoint, Vec2};
+    use seafield::{Escape, EscapeStrategy, Outcome, StuckReason, TrajectoryPoint, Vec2};
 
     #[test]
     fn report_round_trips_and_has_every_field() {
@@ -263,7 +263,10 @@ mod tests {
         };
         let plan = Plan {
             outcome: Outcome::Stuck {
-                reason: "boxed in".into(),
+                reason: StuckReason::NoCourse {
+                    at: Vec2::new(0.0, 1.0),
+                    turn_limited: false,
+                },
             },
             points: vec![pt(0.0, 0.0), pt(300.0, 1.0)],
             escapes: vec![Escape {
@@ -300,7 +303,10 @@ mod tests {
             assert!(v.get(key).is_some(), "{key} missing in {json}");
         }
         assert_eq!(v["status"], "stuck");
-        assert_eq!(v["reason"], "boxed in");
+        assert_eq!(
+            v["reason"],
+            "no course keeps the safety distance at (0.000, 1.000) Nm"
+        );
         assert_eq!(v["min_clearance_nm"], 2.5);
         assert_eq!(v["min_clearance_obstacle"], 0);
         assert_eq!(v["shortest_safe_length_nm"], 2.0);

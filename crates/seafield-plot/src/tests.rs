@@ -3,8 +3,8 @@
 use super::*;
 use resvg::tiny_skia;
 use seafield::{
-    Circle, EscapeStrategy, Goal, Obstacle, Outcome, PlannerConfig, Polygon, Ship, TrajectoryPoint,
-    Vec2, plan::Escape,
+    Circle, EscapeStrategy, Goal, Obstacle, Outcome, PlannerConfig, Polygon, Ship, StuckReason,
+    TrajectoryPoint, Vec2, plan::Escape,
 };
 
 /// The sample scenario: north from (0, 0) to (0, 12) past two islets.
@@ -283,7 +283,10 @@ fn guide_escapes_and_polygons_are_drawn() {
         strategy: EscapeStrategy::Guide,
     }];
     p.outcome = Outcome::Stuck {
-        reason: "local minimum near the second islet".into(),
+        reason: StuckReason::NoCourse {
+            at: Vec2::new(-1.2, 4.0),
+            turn_limited: false,
+        },
     };
     let (svg, d) = render(&s, &p, &opts()).expect("renders");
     assert!(
@@ -296,7 +299,7 @@ fn guide_escapes_and_polygons_are_drawn() {
         "{:?}",
         d.legend
     );
-    assert!(svg.contains("stuck: local minimum near the second islet"));
+    assert!(svg.contains("stuck: no course keeps the safety distance at (-1.200, 4.000) Nm"));
     assert!(
         svg.contains(">\nstuck  ·  length"),
         "status first in the subtitle"
@@ -485,7 +488,10 @@ fn write_test_figures() {
         strategy: EscapeStrategy::Guide,
     }];
     p.outcome = Outcome::Stuck {
-        reason: "local minimum near the second islet".into(),
+        reason: StuckReason::NoCourse {
+            at: Vec2::new(-1.2, 4.0),
+            turn_limited: false,
+        },
     };
     std::fs::write(
         "/tmp/seafield-plot-test-mixed.svg",

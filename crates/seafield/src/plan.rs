@@ -24,14 +24,14 @@ pub enum Outcome {
     /// The field stalled and the escape strategy could not get out.
     Stuck {
         /// Why the planner gave up.
-        reason: String,
+        reason: StuckReason,
     },
     /// `max_steps` steps were taken without reaching the goal.
     StepLimit,
     /// No safe route exists: the global guide proved it.
     Unreachable {
-        /// Why, in words (enclosed goal, passage too narrow).
-        reason: String,
+        /// Why (enclosed goal, passage too narrow, a vessel at anchor on the goal).
+        reason: UnreachableReason,
     },
 }
 
@@ -129,8 +129,8 @@ impl fmt::Display for Endpoint {
 
 /// Why no safe route exists ([`Outcome::Unreachable`], [`crate::guide::GuidePath::Unreachable`]).
 ///
-/// A value, not a sentence, so that callers match on it; [`fmt::Display`] gives the
-/// sentence that reports print.
+/// A value, not a sentence, so that callers match on it and the planner can restate a
+/// proof for another clearance; [`fmt::Display`] gives the sentence that reports print.
 #[derive(Clone, Debug, PartialEq)]
 pub enum UnreachableReason {
     /// The guide was asked for a clearance that is not a finite number >= 0.
@@ -186,6 +186,23 @@ pub enum UnreachableReason {
     },
     /// The planner had no guide to ask (no clearance level at all).
     NoGuide,
+}
+
+impl UnreachableReason {
+    /// The same proof stated for `clearance_nm`: the planner proves unreachability a
+    /// hair inside the safety distance, which covers the safety distance itself.
+    pub(crate) fn restate_clearance(&mut self, clearance_nm: f64) {
+        match self {
+            UnreachableReason::EndTooClose {
+                clearance_nm: c, ..
+            }
+            | UnreachableReason::Separated { clearance_nm: c }
+            | UnreachableReason::NoGap {
+                clearance_nm: c, ..
+            } => *c = clearance_nm,
+            _ => {}
+        }
+    }
 }
 
 impl fmt::Display for UnreachableReason {
@@ -255,10 +272,12 @@ impl Outcome {
     pub fn is_reached(&self) -> bool {
         matches!(self, Outcome::Reached)
     }
-    /// The reason for a stuck or unreachable outcome.
-    pub fn reason(&self) -> Option<&str> {
+    /// The reason for a stuck or unreachable outcome, in the words reports print. Match
+    /// on [`Outcome::Stuck`] or [`Outcome::Unreachable`] to tell reasons apart.
+    pub fn reason(&self) -> Option<String> {
         match self {
-            Outcome::Stuck { reason } | Outcome::Unreachable { reason } => Some(reason),
+            Outcome::Stuck { reason } => Some(reason.to_string()),
+            Outcome::Unreachable { reason } => Some(reason.to_string()),
             _ => None,
         }
     }
@@ -458,5 +477,47 @@ mod tests {
         for (reason, text) in cases {
             assert_eq!(reason.to_string(), text, "{reason:?}");
         }
+    }
+
+    #[test]
+    fn a_proof_restated_for_the_safety_distance_names_it() {
+        // The planner's narrowest guide works at a hair less than the safety distance.
+        let mut r = UnreachableReason::Separated {
+            clearance_nm: 0.998,
+        };
+        r.restate_clearance(1.0);
+        assert_eq!(r, UnreachableReason::Separated { clearance_nm: 1.0 });
+        assert!(r.to_string().contains("(1 Nm)") && r.to_string().ends_with("than 2 Nm"));
+        let mut r = UnreachableReason::NoGap {
+            clearance_nm: 0.998,
+            tolerance_nm: 1e-4,
+        };
+        r.restate_clearance(1.0);
+        assert_eq!(
+            r,
+            UnreachableReason::NoGap {
+                clearance_nm: 1.0,
+                tolerance_nm: 1e-4
+            }
+        );
+        // Reasons that name no clearance are left alone.
+        let mut r = UnreachableReason::NonFiniteObstacle { index: 1 };
+        r.restate_clearance(1.0);
+        assert_eq!(r, UnreachableReason::NonFiniteObstacle { index: 1 });
+    }
+
+    #[test]
+    fn the_outcome_gives_its_reason_in_words() {
+        let stuck = Outcome::Stuck {
+            reason: StuckReason::NoEscape,
+        };
+        assert_eq!(stuck.status(), "stuck");
+        assert_eq!(stuck.reason(), Some(StuckReason::NoEscape.to_string()));
+        let unreachable = Outcome::Unreachable {
+            reason: UnreachableReason::NoGuide,
+        };
+        assert_eq!(unreachable.reason().as_deref(), Some("no guide"));
+        assert_eq!(Outcome::Reached.reason(), None);
+        assert_eq!(Outcome::StepLimit.reason(), None);
     }
 }

@@ -291,7 +291,7 @@ fn a_goal_covered_by_a_vessel_at_anchor_is_unreachable_at_once() {
     };
     let p = plan(&own(vec![anchored.clone()], None)).expect("valid");
     assert!(
-        matches!(&p.outcome, seafield::Outcome::Unreachable { reason } if reason.contains("vessels[0]")),
+        matches!(&p.outcome, seafield::Outcome::Unreachable { reason } if reason.to_string().contains("vessels[0]")),
         "{:?}",
         p.outcome
     );

@@ -87,6 +87,7 @@ use visibility::*;
 use crate::geometry::Vec2;
 use crate::index::{Primitive, Shape};
 use crate::obstacle::{Obstacle, Polygon};
+use crate::plan::{Endpoint, UnreachableReason};
 
 /// The answer of the global guide.
 #[derive(Clone, Debug, PartialEq)]
@@ -95,8 +96,8 @@ pub enum GuidePath {
     Path(Vec<Vec2>),
     /// No safe path exists.
     Unreachable {
-        /// Why, in words.
-        reason: String,
+        /// Why.
+        reason: UnreachableReason,
     },
 }
 
@@ -169,7 +170,7 @@ pub struct Guide {
     /// The clearance every segment is checked against: `clearance`, or a tiny positive
     /// value when it is 0, so that a path never passes through an obstacle.
     check: f64,
-    invalid: Option<String>,
+    invalid: Option<UnreachableReason>,
     circles: Vec<(Vec2, f64)>,
     rings: Vec<Vec<Vec2>>,
     /// The polygons with their index among the obstacles (their primitives' `obstacle`).
@@ -221,9 +222,7 @@ impl Guide {
     pub fn new(obstacles: &[Obstacle], clearance_nm: f64) -> Guide {
         let mut invalid = None;
         if !(clearance_nm.is_finite() && clearance_nm >= 0.0) {
-            invalid = Some(format!(
-                "the clearance {clearance_nm} Nm is not a finite number >= 0"
-            ));
+            invalid = Some(UnreachableReason::InvalidClearance { clearance_nm });
         }
         let mut circles = Vec::new();
         let mut rings = Vec::new();
@@ -240,7 +239,7 @@ impl Guide {
                     _ => true,
                 };
             if !finite {
-                invalid.get_or_insert_with(|| format!("obstacles[{i}] has non-finite coordinates"));
+                invalid.get_or_insert(UnreachableReason::NonFiniteObstacle { index: i });
                 continue;
             }
             scale = scale
@@ -350,24 +349,26 @@ impl Guide {
     /// [`Guide::path`] and what the query did.
     pub fn path_with_stats(&self, start: Vec2, goal: Vec2) -> (GuidePath, GuideStats) {
         let mut stats = GuideStats::default();
-        let unreachable = |reason: String| GuidePath::Unreachable { reason };
+        let unreachable = |reason: UnreachableReason| GuidePath::Unreachable { reason };
         if let Some(reason) = &self.invalid {
             return (unreachable(reason.clone()), stats);
         }
-        for (name, p) in [("start", start), ("goal", goal)] {
+        for (end, p) in [(Endpoint::Start, start), (Endpoint::Goal, goal)] {
             if !p.is_finite() {
                 return (
-                    unreachable(format!("the {name} [{}, {}] is not finite", p.x, p.y)),
+                    unreachable(UnreachableReason::NonFiniteEnd { end, at: p }),
                     stats,
                 );
             }
             let cl = self.clearance_at(p);
             if cl < self.check {
                 return (
-                    unreachable(format!(
-                        "the {name} [{}, {}] is {cl:.3} Nm from the nearest obstacle, closer than the clearance ({} Nm)",
-                        p.x, p.y, self.clearance
-                    )),
+                    unreachable(UnreachableReason::EndTooClose {
+                        end,
+                        at: p,
+                        distance_nm: cl,
+                        clearance_nm: self.clearance,
+                    }),
                     stats,
                 );
             }
@@ -379,12 +380,9 @@ impl Guide {
         if self.topology().separates(start, goal) {
             stats.separated = true;
             return (
-                unreachable(format!(
-                    "start and goal are separated: the obstacles inflated by the clearance ({} Nm) form a closed \
-                     barrier around one of them, and every gap in it is narrower than {} Nm",
-                    self.clearance,
-                    2.0 * self.clearance
-                )),
+                unreachable(UnreachableReason::Separated {
+                    clearance_nm: self.clearance,
+                }),
                 stats,
             );
         }
@@ -398,12 +396,10 @@ impl Guide {
         }
         let finest = self.levels[LEVELS - 1].get().map_or(0.0, |l| l.max_excess);
         (
-            unreachable(format!(
-                "no safe path found: the obstacles leave no gap wider than 2 × clearance ({} Nm) by more than the \
-                 guide's tolerance (about {:.1e} Nm)",
-                2.0 * self.clearance,
-                2.0 * finest
-            )),
+            unreachable(UnreachableReason::NoGap {
+                clearance_nm: self.clearance,
+                tolerance_nm: 2.0 * finest,
+            }),
             stats,
         )
     }

@@ -293,11 +293,13 @@ fn start_or_goal_too_close_is_reported() {
     let obs = vec![circle(0.0, 0.0, 1.0)];
     let p = shortest_safe_path(&obs, Vec2::new(1.5, 0.0), Vec2::new(10.0, 0.0), 1.0);
     match p {
-        GuidePath::Unreachable { reason } => assert!(reason.contains("start"), "{reason}"),
+        GuidePath::Unreachable { reason } => {
+            assert!(reason.to_string().contains("start"), "{reason}")
+        }
         other => panic!("{other:?}"),
     }
     let p = shortest_safe_path(&obs, Vec2::new(10.0, 0.0), Vec2::new(0.5, 0.0), 1.0);
-    assert!(matches!(p, GuidePath::Unreachable { reason } if reason.contains("goal")));
+    assert!(matches!(p, GuidePath::Unreachable { reason } if reason.to_string().contains("goal")));
 }
 
 #[test]

@@ -67,7 +67,9 @@ use crate::index::{ObstacleIndex, Primitive};
 use crate::model::{EscapeStrategy, Scenario, ValidationError};
 use crate::obstacle::Nearest;
 use crate::obstacle::{Obstacle, Polyline};
-use crate::plan::{Escape, Outcome, Plan, TrajectoryPoint, VesselBreach};
+use crate::plan::{
+    Escape, Outcome, Plan, StuckReason, TrajectoryPoint, UnreachableReason, VesselBreach,
+};
 use crate::units::{
     course_to_unit, distance_nm, normalize_course_deg, turn_deg, unit_to_course_deg,
 };
@@ -540,7 +542,7 @@ impl Guides {
         }
         let first = usize::from(has_wide);
         let mut last = GuidePath::Unreachable {
-            reason: "no guide".into(),
+            reason: UnreachableReason::NoGuide,
         };
         for k in first..self.levels.len() {
             last = level(k);
@@ -551,13 +553,7 @@ impl Guides {
         // The proof is made a hair inside the safety distance; it is stated for the
         // safety distance itself, which it covers.
         if let GuidePath::Unreachable { reason } = &mut last {
-            let c = self.levels.last().map_or(self.safety_nm, |(c, _)| *c);
-            *reason = reason
-                .replace(
-                    &format!("{} Nm", 2.0 * c),
-                    &format!("{} Nm", 2.0 * self.safety_nm),
-                )
-                .replace(&format!("{} Nm", c), &format!("{} Nm", self.safety_nm));
+            reason.restate_clearance(self.safety_nm);
         }
         (last, false)
     }
@@ -718,11 +714,11 @@ impl<'p, 'a> Steps<'p, 'a> {
                 && v.position.distance(s.goal.position) + s.goal.radius_nm < safety + v.radius_nm
         }) {
             steps.outcome = Some(Outcome::Unreachable {
-                reason: format!(
-                    "the goal lies within the safety distance ({} Nm) plus the radius ({} Nm) of vessels[{k}], which is not under way",
-                    crate::model::fmt_num(safety),
-                    crate::model::fmt_num(v.radius_nm)
-                ),
+                reason: UnreachableReason::GoalCoveredByVessel {
+                    vessel: k,
+                    safety_nm: safety,
+                    radius_nm: v.radius_nm,
+                },
             });
             return steps;
         }
@@ -906,16 +902,11 @@ impl<'p, 'a> Steps<'p, 'a> {
             if self.maneuver(false) {
                 return;
             }
-            let within = if pl.max_turn_deg.is_some() {
-                " within the turn limit"
-            } else {
-                ""
-            };
             self.outcome = Some(Outcome::Stuck {
-                reason: format!(
-                    "no course{within} keeps the safety distance at ({:.3}, {:.3}) Nm",
-                    self.position.x, self.position.y
-                ),
+                reason: StuckReason::NoCourse {
+                    at: self.position,
+                    turn_limited: pl.max_turn_deg.is_some(),
+                },
             });
             return;
         };

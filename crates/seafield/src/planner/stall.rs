@@ -107,15 +107,11 @@ impl Steps<'_, '_> {
                 return true;
             }
             if near >= 2 {
-                let why = match pl.max_turn_deg {
-                    Some(_) => "the turn-rate limit may be too tight for the passage",
-                    None => "no admissible course makes progress along it",
-                };
                 self.outcome = Some(Outcome::Stuck {
-                    reason: format!(
-                        "stalled three times following the global guide near ({:.3}, {:.3}) Nm: {why}",
-                        stall.x, stall.y
-                    ),
+                    reason: StuckReason::GuideStalled {
+                        near: stall,
+                        turn_limited: pl.max_turn_deg.is_some(),
+                    },
                 });
                 return false;
             }
@@ -144,13 +140,12 @@ impl Steps<'_, '_> {
         };
         if self.escapes.len() >= pl.options.max_escapes || cfg.escape == EscapeStrategy::None {
             let reason = if cfg.escape == EscapeStrategy::None {
-                "the potential field stalled in a local minimum and escape = \"none\" (a safe route exists)".to_string()
+                StuckReason::NoEscape
             } else {
-                format!(
-                    "still no progress after {} escapes with strategy \"{}\"",
-                    pl.options.max_escapes,
-                    cfg.escape.name()
-                )
+                StuckReason::EscapesExhausted {
+                    escapes: pl.options.max_escapes,
+                    strategy: cfg.escape,
+                }
             };
             self.outcome = Some(Outcome::Stuck { reason });
             return false;
