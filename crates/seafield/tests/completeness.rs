@@ -7,7 +7,7 @@ mod common;
 
 use common::route_clearance;
 use seafield::generate::{Category, Feasibility, generate};
-use seafield::{Outcome, Planner};
+use seafield::{Outcome, Planner, UnreachableReason};
 
 /// Seeds per category; a debug build plans each in milliseconds.
 const SEEDS: u64 = 80;
@@ -176,13 +176,17 @@ fn enclosed_goals_are_reported_unreachable_never_reached() {
         let g = generate(Category::Enclosed, seed);
         assert_eq!(g.feasibility, Feasibility::Infeasible);
         let plan = seafield::plan(&g.scenario).unwrap();
+        // The proof is the guide's: a closed barrier, or no gap wide enough.
         assert!(
-            matches!(plan.outcome, Outcome::Unreachable { .. }),
+            matches!(
+                plan.outcome,
+                Outcome::Unreachable {
+                    reason: UnreachableReason::Separated { .. } | UnreachableReason::NoGap { .. }
+                }
+            ),
             "enclosed seed {seed}: {:?}",
             plan.outcome
         );
-        let reason = plan.outcome.reason().unwrap();
-        assert!(!reason.is_empty());
         // Whatever was sailed before the proof kept the safety distance too.
         let c = route_clearance(&plan.points, &g.scenario.obstacles);
         assert!(

@@ -8,7 +8,7 @@ mod common;
 use proptest::prelude::*;
 use proptest::test_runner::{Config, RngSeed};
 use seafield::traffic::compliance::{Breach, Compliance};
-use seafield::{Circle, Obstacle, Plan, Scenario, Vec2, Vessel, plan};
+use seafield::{Circle, Obstacle, Plan, Scenario, UnreachableReason, Vec2, Vessel, plan};
 
 /// Own ship: (0, 0) heading north at 10 kn, goal 16 Nm north.
 fn own(vessels: Vec<Vessel>, turn_rate: Option<f64>) -> Scenario {
@@ -291,7 +291,12 @@ fn a_goal_covered_by_a_vessel_at_anchor_is_unreachable_at_once() {
     };
     let p = plan(&own(vec![anchored.clone()], None)).expect("valid");
     assert!(
-        matches!(&p.outcome, seafield::Outcome::Unreachable { reason } if reason.to_string().contains("vessels[0]")),
+        matches!(
+            p.outcome,
+            seafield::Outcome::Unreachable {
+                reason: UnreachableReason::GoalCoveredByVessel { vessel: 0, .. }
+            }
+        ),
         "{:?}",
         p.outcome
     );

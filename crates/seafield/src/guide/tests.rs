@@ -294,12 +294,35 @@ fn start_or_goal_too_close_is_reported() {
     let p = shortest_safe_path(&obs, Vec2::new(1.5, 0.0), Vec2::new(10.0, 0.0), 1.0);
     match p {
         GuidePath::Unreachable { reason } => {
-            assert!(reason.to_string().contains("start"), "{reason}")
+            assert_eq!(
+                reason,
+                UnreachableReason::EndTooClose {
+                    end: Endpoint::Start,
+                    at: Vec2::new(1.5, 0.0),
+                    distance_nm: 0.5,
+                    clearance_nm: 1.0,
+                }
+            );
+            assert_eq!(
+                reason.to_string(),
+                "the start [1.5, 0] is 0.500 Nm from the nearest obstacle, closer than the clearance (1 Nm)"
+            );
         }
         other => panic!("{other:?}"),
     }
     let p = shortest_safe_path(&obs, Vec2::new(10.0, 0.0), Vec2::new(0.5, 0.0), 1.0);
-    assert!(matches!(p, GuidePath::Unreachable { reason } if reason.to_string().contains("goal")));
+    assert!(
+        matches!(
+            p,
+            GuidePath::Unreachable {
+                reason: UnreachableReason::EndTooClose {
+                    end: Endpoint::Goal,
+                    ..
+                }
+            }
+        ),
+        "{p:?}"
+    );
 }
 
 #[test]
