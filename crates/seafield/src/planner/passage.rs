@@ -537,21 +537,25 @@ mod tests {
         assert_eq!(q, Vec2::new(1.0, 1.0));
     }
 
+    /// Two circles of radius 0.5 whose edges are 2.00002 Nm apart across the y axis.
+    fn thin_gap() -> Vec<Obstacle> {
+        let r = 0.5;
+        let half = 1.00001 + r;
+        [-half, half]
+            .into_iter()
+            .map(|x| {
+                Obstacle::Circle(Circle {
+                    center: Vec2::new(x, 0.0),
+                    radius_nm: r,
+                })
+            })
+            .collect()
+    }
+
     #[test]
     fn a_path_through_a_thin_gap_takes_its_mid_line() {
         // Two circles 2.00002 Nm apart at the edges; the path crosses the gap at 45°.
-        let r = 0.5;
-        let half = 1.00001 + r;
-        let obstacles = vec![
-            Obstacle::Circle(Circle {
-                center: Vec2::new(-half, 0.0),
-                radius_nm: r,
-            }),
-            Obstacle::Circle(Circle {
-                center: Vec2::new(half, 0.0),
-                radius_nm: r,
-            }),
-        ];
+        let obstacles = thin_gap();
         let index = ObstacleIndex::new(&obstacles);
         let path = [Vec2::new(5.0, -5.0), Vec2::new(-5.0, 5.0)];
         let p = PassageParams {
@@ -584,18 +588,7 @@ mod tests {
         // The guide's path turns at the neck of a gap 2.00002 Nm wide (its proof level
         // lets it): whatever the turn, the path taken sails north through the mid-line
         // (x = 0) and never back south, with every leg clear of the safety distance.
-        let r = 0.5;
-        let half = 1.00001 + r;
-        let obstacles = vec![
-            Obstacle::Circle(Circle {
-                center: Vec2::new(-half, 0.0),
-                radius_nm: r,
-            }),
-            Obstacle::Circle(Circle {
-                center: Vec2::new(half, 0.0),
-                radius_nm: r,
-            }),
-        ];
+        let obstacles = thin_gap();
         let index = ObstacleIndex::new(&obstacles);
         let p = PassageParams {
             clear_nm: 1.0 + 1e-9,
