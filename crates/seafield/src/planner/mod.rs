@@ -660,6 +660,9 @@ pub struct Steps<'p, 'a> {
     path_hint: Option<f64>,
     /// Where the ship stalled while following the global guide.
     global_stalls: Vec<Vec2>,
+    /// The global guide has found a route from a point of this plan: one exists from
+    /// every point of it (see [`Steps::escape`]).
+    route_proven: bool,
     /// Manoeuvre searches made so far.
     maneuvers: usize,
     /// No withdrawal goes back before this step (the end of the last manoeuvre).
@@ -698,6 +701,7 @@ impl<'p, 'a> Steps<'p, 'a> {
             step_min_nm: planner.safety_nm() + planner.slack_nm,
             path_hint: None,
             global_stalls: Vec::new(),
+            route_proven: false,
             maneuvers: 0,
             committed_step: 0,
             last_wide: false,

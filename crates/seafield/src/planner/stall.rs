@@ -125,19 +125,53 @@ impl Steps<'_, '_> {
             self.global_stalls.push(stall);
         }
         let repeat = self.escapes.iter().any(|e| e.position.distance(stall) < r);
-        let global =
-            repeat || following.is_some() || self.escapes.len() >= pl.options.local_escapes;
-        let local = (!global).then(|| pl.local_guide(stall));
-        let guide = local.as_ref().unwrap_or_else(|| pl.guide());
-        let (path, wide) = guide.path_within(stall, goal, prefer);
-        self.last_wide = wide;
-        let path = match path {
-            GuidePath::Path(p) => p,
-            GuidePath::Unreachable { reason } => {
-                self.outcome = Some(Outcome::Unreachable { reason });
-                return false;
+        // The strategies that find their own way (wall-following, random bursts) ask the
+        // guide only whether a route is left, and the global guide's first answer holds
+        // for the whole plan: every step is safe, so the ship never leaves the free
+        // region it started in. Asking again at every escape (a search across the whole
+        // chart each time) was most of their cost.
+        let own_way = matches!(
+            cfg.escape,
+            EscapeStrategy::Random | EscapeStrategy::WallFollow
+        );
+        let mut path = None;
+        let mut within = None;
+        if !(own_way && self.route_proven) {
+            let global = own_way
+                || repeat
+                || following.is_some()
+                || self.escapes.len() >= pl.options.local_escapes;
+            let local = (!global).then(|| pl.local_guide(stall));
+            let guide = local.as_ref().unwrap_or_else(|| pl.guide());
+            let (found, wide) = guide.path_within(stall, goal, prefer);
+            self.last_wide = wide;
+            match found {
+                GuidePath::Path(p) => path = Some(p),
+                GuidePath::Unreachable { reason } => {
+                    self.outcome = Some(Outcome::Unreachable { reason });
+                    return false;
+                }
             }
-        };
+            self.route_proven |= local.is_none();
+            within = local.is_some().then_some((stall, r / 2.0));
+            if self.escapes.len() < pl.options.max_escapes
+                && !matches!(
+                    cfg.escape,
+                    EscapeStrategy::None | EscapeStrategy::WallFollow
+                )
+                && !own_way
+            {
+                // Withdraw only where the guide can take the ship on from.
+                if let Some(k) = self.withdrawal_point(within) {
+                    if let GuidePath::Path(p) =
+                        guide.path_within(self.pending[k].position, goal, prefer).0
+                    {
+                        self.withdraw_to(k);
+                        path = Some(p);
+                    }
+                }
+            }
+        }
         if self.escapes.len() >= pl.options.max_escapes || cfg.escape == EscapeStrategy::None {
             let reason = if cfg.escape == EscapeStrategy::None {
                 StuckReason::NoEscape
@@ -150,18 +184,11 @@ impl Steps<'_, '_> {
             self.outcome = Some(Outcome::Stuck { reason });
             return false;
         }
-        // Withdraw only where the guide can take the ship on from. Wall-following starts
-        // where the ship stalled: it needs the wall at hand.
-        let mut path = path;
-        let within = local.is_some().then_some((stall, r / 2.0));
-        if cfg.escape != EscapeStrategy::WallFollow {
+        // Random bursts withdraw as the guide does (a route exists from every point of the
+        // route); wall-following starts where the ship stalled: it needs the wall at hand.
+        if cfg.escape == EscapeStrategy::Random {
             if let Some(k) = self.withdrawal_point(within) {
-                if let GuidePath::Path(p) =
-                    guide.path_within(self.pending[k].position, goal, prefer).0
-                {
-                    self.withdraw_to(k);
-                    path = p;
-                }
+                self.withdraw_to(k);
             }
         }
         self.since_progress = 0;
@@ -172,7 +199,10 @@ impl Steps<'_, '_> {
             strategy: cfg.escape,
         });
         self.mode = match cfg.escape {
-            EscapeStrategy::Guide | EscapeStrategy::None => pl.guide_mode(path, within),
+            EscapeStrategy::Guide | EscapeStrategy::None => match path {
+                Some(path) => pl.guide_mode(path, within),
+                None => Mode::Field,
+            },
             EscapeStrategy::WallFollow => {
                 self.near_obstacles();
                 let to_goal = goal - self.position;
