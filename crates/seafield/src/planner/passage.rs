@@ -140,6 +140,24 @@ fn leave_before(
     })
 }
 
+/// The two tests a passage's new legs and points pass: a segment keeps `clear_nm` from
+/// every obstacle; a point has [`PassageParams::room_nm`] more than that around it.
+fn checks<'i>(
+    index: &'i ObstacleIndex<'_>,
+    p: PassageParams,
+) -> (
+    impl Fn(Vec2, Vec2) -> bool + Copy + 'i,
+    impl Fn(Vec2) -> bool + Copy + 'i,
+) {
+    let clear = move |a: Vec2, b: Vec2| index.segment_nearest_below(a, b, p.clear_nm).is_none();
+    let roomy = move |q: Vec2| {
+        index
+            .nearest(q)
+            .is_none_or(|c| c.clearance_nm >= p.clear_nm + p.room_nm)
+    };
+    (clear, roomy)
+}
+
 /// Settings of [`through_gaps`].
 #[derive(Clone, Copy, Debug)]
 pub(super) struct PassageParams {
@@ -175,12 +193,7 @@ pub(super) fn through_gaps(
     };
     let mut mid_lines = Vec::new();
     let mut passed: Vec<Vec2> = Vec::new();
-    let clear = |a: Vec2, b: Vec2| index.segment_nearest_below(a, b, p.clear_nm).is_none();
-    let roomy = |q: Vec2| {
-        index
-            .nearest(q)
-            .is_none_or(|c| c.clearance_nm >= p.clear_nm + p.room_nm)
-    };
+    let (clear, roomy) = checks(index, p);
     // The chord a ship cuts across the corner at `v` (from `a`, on to `b`), from a step
     // before it to a step after: clear, it leaves no room inside the corner for an
     // obstacle inflated by the safety distance, when that is at least a step.
@@ -318,12 +331,7 @@ pub(super) fn final_approach(
     }
     let goal = path[n - 1];
     let base = unit_to_course_deg((goal - path[n - 2]).normalized()?);
-    let clear = |a: Vec2, b: Vec2| index.segment_nearest_below(a, b, p.clear_nm).is_none();
-    let roomy = |q: Vec2| {
-        index
-            .nearest(q)
-            .is_none_or(|c| c.clearance_nm >= p.clear_nm + p.room_nm)
-    };
+    let (clear, roomy) = checks(index, p);
     let floor = mid_lines.last().map_or(0, |&m| m + 1).min(n - 1);
     let unit = p.step_nm.max(p.band_nm);
     for max_turn in [45.0_f64, 120.0] {
