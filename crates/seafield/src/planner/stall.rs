@@ -154,13 +154,7 @@ impl Steps<'_, '_> {
             }
             self.route_proven |= local.is_none();
             within = local.is_some().then_some((stall, r / 2.0));
-            if self.escapes.len() < pl.options.max_escapes
-                && !matches!(
-                    cfg.escape,
-                    EscapeStrategy::None | EscapeStrategy::WallFollow
-                )
-                && !own_way
-            {
+            if self.escapes.len() < pl.options.max_escapes && cfg.escape == EscapeStrategy::Guide {
                 // Withdraw only where the guide can take the ship on from.
                 if let Some(k) = self.withdrawal_point(within) {
                     if let GuidePath::Path(p) =
