@@ -578,16 +578,11 @@ fn unwrap_lons(ring: &[geojson::Position], about: f64) -> Vec<f64> {
     let mut out = Vec::with_capacity(ring.len());
     let mut prev = about;
     for p in ring {
-        let l = prev + wrap180(p[0] - prev);
+        let l = prev + seafield::frame::wrap_lon(p[0] - prev);
         out.push(l);
         prev = l;
     }
     out
-}
-
-/// An angle in [-180, 180).
-fn wrap180(d: f64) -> f64 {
-    (d + 180.0).rem_euclid(360.0) - 180.0
 }
 
 /// The region, in the plane and as a box of longitude (relative to the frame's origin,
@@ -617,7 +612,7 @@ impl<'a> Clip<'a> {
                 let t = j as f64 / PER_SIDE as f64;
                 let p = a + (b - a) * t;
                 let (lat, lon) = frame.to_geo(p);
-                let dl = wrap180(lon - frame.origin_lon_deg);
+                let dl = seafield::frame::wrap_lon(lon - frame.origin_lon_deg);
                 w = w.min(dl);
                 e = e.max(dl);
                 s = s.min(lat);
@@ -676,7 +671,7 @@ impl<'a> Clip<'a> {
 
 /// Adds the circle of a point near the region; true when it was near.
 fn point(p: &geojson::Position, radius_nm: f64, clip: &Clip, chart: &mut Chart) -> bool {
-    let rel = wrap180(p[0] - clip.frame.origin_lon_deg);
+    let rel = seafield::frame::wrap_lon(p[0] - clip.frame.origin_lon_deg);
     if !clip.meets((rel, rel), (p[1], p[1])) {
         return false;
     }

@@ -285,8 +285,9 @@ impl Frame {
     }
 }
 
-/// A longitude in `[-180, 180)`.
-fn wrap_lon(lon: f64) -> f64 {
+/// A longitude (or a difference of longitudes) in `[-180, 180)`, degrees: the one
+/// wrapping every crate uses, so that an island across the antimeridian is one island.
+pub fn wrap_lon(lon: f64) -> f64 {
     let l = (lon + 180.0).rem_euclid(360.0) - 180.0;
     if l >= 180.0 { -180.0 } else { l }
 }

@@ -29,7 +29,7 @@
 //! # Units
 //! Nm in the local plane; degrees for latitudes and longitudes.
 
-use crate::frame::Frame;
+use crate::frame::{Frame, wrap_lon};
 use crate::geometry::{Vec2, closest_on_segment, segments_intersect};
 use crate::index::{ClearanceTo, ObstacleIndex};
 use crate::obstacle::Obstacle;
@@ -105,11 +105,6 @@ pub fn loxodrome_point(a: (f64, f64), b: (f64, f64), t: f64) -> (f64, f64) {
     }
     let psi = isometric(a.0) + t * (isometric(b.0) - isometric(a.0));
     (from_isometric(psi), lon)
-}
-
-fn wrap_lon(lon: f64) -> f64 {
-    let l = (lon + 180.0).rem_euclid(360.0) - 180.0;
-    if l >= 180.0 { -180.0 } else { l }
 }
 
 /// The leg from `a` to `b` as a polyline in the local plane: `[a, b]` in the plane; in a

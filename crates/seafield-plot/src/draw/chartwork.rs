@@ -45,10 +45,6 @@ pub(super) fn dm(value: f64, positive: char, negative: char, step_min: f64) -> S
     }
 }
 
-fn wrap180(d: f64) -> f64 {
-    (d + 180.0).rem_euclid(360.0) - 180.0
-}
-
 /// Draws the parallels and meridians over the view, each labelled where it meets the
 /// plotting area's left (parallels) or bottom (meridians) side.
 pub(super) fn draw_graticule(
@@ -71,7 +67,7 @@ pub(super) fn draw_graticule(
                 v.min.y + v.height() * j as f64 / N as f64,
             );
             let (lat, lon) = geo.to_geo(p);
-            let rel = wrap180(lon - geo.origin_lon_deg);
+            let rel = seafield::frame::wrap_lon(lon - geo.origin_lon_deg);
             lat0 = lat0.min(lat);
             lat1 = lat1.max(lat);
             lon0 = lon0.min(rel);
@@ -153,7 +149,7 @@ pub(super) fn draw_graticule(
                 && y >= frame.y1 - 1 - pad
             {
                 root.draw(&Text::new(
-                    dm(wrap180(lon), 'E', 'W', lon_step),
+                    dm(seafield::frame::wrap_lon(lon), 'E', 'W', lon_step),
                     (x + pad, frame.y1 - 1 - pad),
                     label_bottom.clone(),
                 ))
