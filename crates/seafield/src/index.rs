@@ -8,7 +8,7 @@
 //! # Units
 //! Nm in the local plane.
 
-use rstar::{AABB, PointDistance, RTree, RTreeObject};
+use rstar::{AABB, ParentNode, PointDistance, RTree, RTreeNode, RTreeObject};
 
 use crate::geometry::{Vec2, closest_on_segment, point_segment_distance, segment_segment_distance};
 use crate::obstacle::{Nearest, Obstacle};
@@ -139,25 +139,32 @@ pub fn polygon_contains(
     inside
 }
 
+/// The bounding box of one obstacle (of any kind).
 #[derive(Clone, Debug)]
-struct PolygonBox {
+struct ObstacleBox {
     obstacle: usize,
     envelope: AABB<[f64; 2]>,
 }
 
-impl RTreeObject for PolygonBox {
+impl RTreeObject for ObstacleBox {
     type Envelope = AABB<[f64; 2]>;
     fn envelope(&self) -> Self::Envelope {
         self.envelope
     }
 }
 
-/// The obstacles of a scenario in two R-trees: primitives, and polygon bounding boxes.
+impl PointDistance for ObstacleBox {
+    fn distance_2(&self, point: &[f64; 2]) -> f64 {
+        self.envelope.distance_2(point)
+    }
+}
+
+/// The obstacles of a scenario in two R-trees: primitives, and obstacles' bounding boxes.
 #[derive(Debug)]
 pub struct ObstacleIndex<'a> {
     obstacles: &'a [Obstacle],
     primitives: RTree<Primitive>,
-    polygons: RTree<PolygonBox>,
+    boxes: RTree<ObstacleBox>,
 }
 
 /// The nearest obstacle to something and the clearance to it.
@@ -175,6 +182,11 @@ impl<'a> ObstacleIndex<'a> {
         let mut prims = Vec::new();
         let mut boxes = Vec::new();
         for (i, o) in obstacles.iter().enumerate() {
+            let (lo, hi) = o.bounds();
+            boxes.push(ObstacleBox {
+                obstacle: i,
+                envelope: AABB::from_corners([lo.x, lo.y], [hi.x, hi.y]),
+            });
             match o {
                 Obstacle::Circle(c) => prims.push(Primitive {
                     obstacle: i,
@@ -183,17 +195,10 @@ impl<'a> ObstacleIndex<'a> {
                         radius_nm: c.radius_nm,
                     },
                 }),
-                Obstacle::Polygon(p) => {
-                    prims.extend(p.edges().map(|(a, b)| Primitive {
-                        obstacle: i,
-                        shape: Shape::Edge { a, b },
-                    }));
-                    let (lo, hi) = o.bounds();
-                    boxes.push(PolygonBox {
-                        obstacle: i,
-                        envelope: AABB::from_corners([lo.x, lo.y], [hi.x, hi.y]),
-                    });
-                }
+                Obstacle::Polygon(p) => prims.extend(p.edges().map(|(a, b)| Primitive {
+                    obstacle: i,
+                    shape: Shape::Edge { a, b },
+                })),
                 Obstacle::Line(l) => match l.points() {
                     [only] => prims.push(Primitive {
                         obstacle: i,
@@ -212,8 +217,57 @@ impl<'a> ObstacleIndex<'a> {
         ObstacleIndex {
             obstacles,
             primitives: RTree::bulk_load(prims),
-            polygons: RTree::bulk_load(boxes),
+            boxes: RTree::bulk_load(boxes),
         }
+    }
+
+    /// Appends to `out` every primitive whose clearance from `p` is at most `range_nm`
+    /// (its distance to `p`; a polygon's interior is not considered).
+    pub fn primitives_within(&self, p: Vec2, range_nm: f64, out: &mut Vec<Primitive>) {
+        out.extend(
+            self.primitives
+                .locate_within_distance([p.x, p.y], range_nm * range_nm)
+                .copied(),
+        );
+    }
+
+    /// The distance from `p` to the nearest primitive, Nm (a polygon's interior is not
+    /// considered: a point inside gets its distance to the boundary); infinite without
+    /// obstacles.
+    pub fn nearest_primitive_nm(&self, p: Vec2) -> f64 {
+        self.primitives
+            .nearest_neighbor(&[p.x, p.y])
+            .map_or(f64::INFINITY, |q| q.nearest(p).clearance_nm)
+    }
+
+    /// Fills `out` with the nearest point of each obstacle whose boundary comes closer
+    /// than `range_nm` to `p`, with the obstacle's index, in the order of the obstacles
+    /// (a polygon's interior is not considered). Of primitives of one obstacle equally
+    /// near, the one first in the tree's order (as its iterators give them) is taken.
+    ///
+    /// The same answer as the nearest primitive of each obstacle among all those within
+    /// `range_nm`, at the cost of the primitives near the nearest points: the tree is
+    /// walked depth first, and once every obstacle whose box comes within the range has
+    /// its nearest primitive so far, a branch farther than all of them is not entered.
+    /// Beside a coast of a million edges that is `O(log n)` edges, not the thousands
+    /// within the range.
+    pub fn nearest_each(&self, p: Vec2, range_nm: f64, out: &mut Vec<(usize, Nearest)>) {
+        out.clear();
+        let q = [p.x, p.y];
+        // Widened a little, so that rounding cannot leave out an obstacle that is found.
+        let wide = range_nm * (1.0 + 1e-9);
+        let candidates = self.boxes.locate_within_distance(q, wide * wide).count();
+        if candidates == 0 {
+            return;
+        }
+        let walk = NearestEach {
+            p,
+            q,
+            range_nm,
+            candidates,
+        };
+        walk.visit(self.primitives.root(), out);
+        out.sort_unstable_by_key(|&(i, _)| i);
     }
 
     /// Appends to `out` every primitive whose bounding box comes within `range_nm` of `p`
@@ -234,7 +288,7 @@ impl<'a> ObstacleIndex<'a> {
     /// outside its holes), if any. A large polygon is not scanned: the edges that the ray
     /// from `p` to the east may cross come from the R-tree ([`polygon_contains`]).
     pub fn containing(&self, p: Vec2) -> Option<usize> {
-        self.polygons
+        self.boxes
             .locate_in_envelope_intersecting(&AABB::from_point([p.x, p.y]))
             .find(|b| match &self.obstacles[b.obstacle] {
                 Obstacle::Polygon(poly) => {
@@ -334,10 +388,59 @@ impl<'a> ObstacleIndex<'a> {
     }
 }
 
+/// The walk of [`ObstacleIndex::nearest_each`].
+struct NearestEach {
+    p: Vec2,
+    q: [f64; 2],
+    range_nm: f64,
+    /// Obstacles whose boxes come within the range: when each has been met, the walk
+    /// is bounded by the farthest nearest point so far instead of the range.
+    candidates: usize,
+}
+
+impl NearestEach {
+    /// Squared distance beyond which a branch holds nothing nearer than what `out` has
+    /// (with a margin far above rounding: the bound only prunes).
+    fn bound_2(&self, out: &[(usize, Nearest)]) -> f64 {
+        let d = if out.len() >= self.candidates {
+            out.iter().map(|(_, n)| n.clearance_nm).fold(0.0, f64::max)
+        } else {
+            self.range_nm
+        };
+        d * d * (1.0 + 1e-9)
+    }
+
+    /// Children last to first, depth first: the order of rstar's own iterators, so that
+    /// ties go as they would over a query's results.
+    fn visit(&self, node: &ParentNode<Primitive>, out: &mut Vec<(usize, Nearest)>) {
+        for child in node.children().iter().rev() {
+            match child {
+                RTreeNode::Leaf(prim) => {
+                    let n = prim.nearest(self.p);
+                    if n.clearance_nm >= self.range_nm {
+                        continue;
+                    }
+                    match out.iter_mut().find(|(i, _)| *i == prim.obstacle) {
+                        Some((_, best)) if n.clearance_nm < best.clearance_nm => *best = n,
+                        Some(_) => {}
+                        None => out.push((prim.obstacle, n)),
+                    }
+                }
+                RTreeNode::Parent(inner) => {
+                    if inner.envelope().distance_2(&self.q) <= self.bound_2(out) {
+                        self.visit(inner, out);
+                    }
+                }
+            }
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::obstacle::{Circle, Polygon};
+    use crate::geometry::point_segment_distance;
+    use crate::obstacle::{Circle, Polygon, Polyline};
 
     /// Seeded pseudo-random numbers in [0, 1) for tests (xorshift).
     fn rng(seed: &mut u64) -> f64 {
@@ -412,5 +515,129 @@ mod tests {
                 }
             }
         }
+    }
+
+    /// A chart with a long coast (a wobbly ring of 4 000 edges), a lagoon's hole in it,
+    /// a long line, and the small obstacles of [`field`].
+    fn chart(seed: u64) -> Vec<Obstacle> {
+        let ring = |c: Vec2, r: f64, n: usize| -> Vec<Vec2> {
+            (0..n)
+                .map(|k| {
+                    let t = std::f64::consts::TAU * k as f64 / n as f64;
+                    let w = 1.0 + 0.2 * (7.0 * t).sin() + 0.05 * (91.0 * t).sin();
+                    c + Vec2::new(t.cos(), t.sin()) * (r * w)
+                })
+                .collect()
+        };
+        let mut obstacles = field(seed);
+        obstacles.push(Obstacle::Polygon(Polygon::with_holes(
+            ring(Vec2::new(20.0, 20.0), 12.0, 4000),
+            vec![ring(Vec2::new(20.0, 20.0), 4.0, 300)],
+        )));
+        obstacles.push(Obstacle::Line(Polyline::new(
+            (0..500)
+                .map(|k| Vec2::new(k as f64 * 0.08, 42.0 + (k as f64 * 0.3).sin()))
+                .collect(),
+        )));
+        obstacles
+    }
+
+    /// The distance from `p` to each obstacle's boundary by a scan of its parts.
+    fn boundary_distance(o: &Obstacle, p: Vec2) -> f64 {
+        match o {
+            Obstacle::Circle(c) => (p.distance(c.center) - c.radius_nm).max(0.0),
+            Obstacle::Polygon(poly) => poly
+                .edges()
+                .map(|(a, b)| point_segment_distance(p, a, b))
+                .fold(f64::INFINITY, f64::min),
+            Obstacle::Line(l) => l
+                .segments()
+                .map(|(a, b)| point_segment_distance(p, a, b))
+                .fold(f64::INFINITY, f64::min),
+        }
+    }
+
+    #[test]
+    fn nearest_each_matches_a_scan_of_every_obstacle() {
+        let obstacles = chart(3);
+        let index = ObstacleIndex::new(&obstacles);
+        let mut s = 5u64;
+        let mut got = Vec::new();
+        let mut within = Vec::new();
+        for k in 0..400 {
+            let p = Vec2::new(rng(&mut s) * 48.0 - 4.0, rng(&mut s) * 50.0 - 4.0);
+            let range = [0.3, 1.5, 4.0][k % 3];
+            index.nearest_each(p, range, &mut got);
+            // Brute force: every obstacle whose boundary is nearer than the range, once,
+            // in order, at its distance.
+            let brute: Vec<(usize, f64)> = obstacles
+                .iter()
+                .enumerate()
+                .map(|(i, o)| (i, boundary_distance(o, p)))
+                .filter(|&(_, d)| d < range)
+                .collect();
+            assert_eq!(got.len(), brute.len(), "at {p:?} within {range}");
+            for (&(i, n), &(j, d)) in got.iter().zip(&brute) {
+                assert_eq!(i, j, "at {p:?}");
+                assert!((n.clearance_nm - d).abs() < 1e-12, "obstacle {i} at {p:?}");
+                assert!((n.point.distance(p) - n.clearance_nm).abs() < 1e-12 || d == 0.0);
+            }
+            // The same primitive as the nearest of each obstacle among a query's results,
+            // in their order (the first of equals): ties go as before the walk.
+            within.clear();
+            index.primitives_within(p, range, &mut within);
+            for q in &within {
+                assert!(q.nearest(p).clearance_nm <= range * (1.0 + 1e-12));
+            }
+            within.sort_by_key(|q| q.obstacle);
+            let scanned: Vec<(usize, Nearest)> = within
+                .chunk_by(|a, b| a.obstacle == b.obstacle)
+                .filter_map(|g| {
+                    let mut best: Option<Nearest> = None;
+                    for q in g {
+                        let n = q.nearest(p);
+                        if best.is_none_or(|b| n.clearance_nm < b.clearance_nm) {
+                            best = Some(n);
+                        }
+                    }
+                    best.filter(|b| b.clearance_nm < range)
+                        .map(|b| (g[0].obstacle, b))
+                })
+                .collect();
+            assert_eq!(got, scanned, "at {p:?} within {range}");
+        }
+    }
+
+    #[test]
+    fn nearest_each_breaks_ties_in_the_order_of_the_tree() {
+        // A U whose arms are equally far from a point on its axis: one polygon, two
+        // nearest edges. The walk takes the one a query's results give first.
+        let u = Obstacle::Polygon(Polygon::new(vec![
+            Vec2::new(-3.0, 0.0),
+            Vec2::new(3.0, 0.0),
+            Vec2::new(3.0, 6.0),
+            Vec2::new(2.0, 6.0),
+            Vec2::new(2.0, 1.0),
+            Vec2::new(-2.0, 1.0),
+            Vec2::new(-2.0, 6.0),
+            Vec2::new(-3.0, 6.0),
+        ]));
+        let obstacles = vec![u];
+        let index = ObstacleIndex::new(&obstacles);
+        let p = Vec2::new(0.0, 4.0);
+        let mut got = Vec::new();
+        index.nearest_each(p, 3.0, &mut got);
+        let mut within = Vec::new();
+        index.primitives_within(p, 3.0, &mut within);
+        let first = within
+            .iter()
+            .map(|q| q.nearest(p))
+            .fold(None, |best: Option<Nearest>, n| match best {
+                Some(b) if b.clearance_nm <= n.clearance_nm => Some(b),
+                _ => Some(n),
+            })
+            .unwrap();
+        assert_eq!(got, vec![(0, first)]);
+        assert!((first.clearance_nm - 2.0).abs() < 1e-12);
     }
 }
