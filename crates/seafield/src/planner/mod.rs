@@ -88,6 +88,10 @@ pub struct Planner<'a> {
     orbit_radius_nm: f64,
     /// Candidate primitives must be gathered this far around the ship, Nm.
     reach_nm: f64,
+    /// The ship's nearby cache holds the primitives this near it, Nm: `reach_nm` for a
+    /// turn-limited ship (its orbits and straight runs), else a bound on what one step
+    /// can come near (the safety distance, a step and the slack).
+    nearby_nm: f64,
     /// Steps without progress that make a stall.
     stall_window: usize,
     /// Longest straight run, in steps, that may lead to a safe orbit (turn-limited only).
@@ -168,6 +172,11 @@ impl<'a> Planner<'a> {
             .fold(0.0_f64, |m, p| m.max(p.x.abs()).max(p.y.abs()));
         let slack_nm = options.clearance_slack * cfg.safety_distance_nm.max(step_nm)
             + 16.0 * f64::EPSILON * coordinates;
+        // At least the reach of `Steps::gather_close`, which picks what it needs from it.
+        let nearby_nm = match max_turn_deg {
+            Some(_) => reach_nm,
+            None => cfg.safety_distance_nm + step_nm * (1.0 + 1e-6) + 4.0 * slack_nm,
+        };
         Ok(Planner {
             scenario,
             index: ObstacleIndex::new(&scenario.obstacles),
@@ -176,6 +185,7 @@ impl<'a> Planner<'a> {
             max_turn_deg,
             orbit_radius_nm,
             reach_nm,
+            nearby_nm,
             stall_window,
             straight_run,
             guide: std::sync::OnceLock::new(),
@@ -617,12 +627,17 @@ impl Passage {
     }
 }
 
-/// The obstacles near the ship, refreshed when it has moved far enough.
+/// The obstacles near the ship, refreshed when it has moved far enough
+/// ([`Steps::refresh_nearby`]).
 #[derive(Debug, Default)]
 struct Nearby {
     center: Vec2,
     valid_nm: f64,
+    /// The primitives within [`Planner::nearby_nm`] and a margin of `center`.
     prims: Vec<Primitive>,
+    /// When `prims` is empty: the distance from `center` to the nearest primitive, Nm
+    /// (nothing is nearer); else 0.
+    clear_nm: f64,
     loaded: bool,
 }
 
@@ -650,6 +665,8 @@ pub struct Steps<'p, 'a> {
     rng: u64,
     /// Obstacle nearest the ship after the last step: (clearance, nearest point).
     scratch: Vec<Nearest>,
+    /// The index's answer behind `scratch`, with the obstacles.
+    nearest_each: Vec<(usize, Nearest)>,
     /// The nearby primitives a single step could come too near.
     close: Vec<Primitive>,
     /// The least clearance a step from the ship's position must keep, Nm: the safety
@@ -697,6 +714,7 @@ impl<'p, 'a> Steps<'p, 'a> {
             since_progress: 0,
             rng: s.planner.seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1,
             scratch: Vec::new(),
+            nearest_each: Vec::new(),
             close: Vec::new(),
             step_min_nm: planner.safety_nm() + planner.slack_nm,
             path_hint: None,

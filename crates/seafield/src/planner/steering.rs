@@ -4,43 +4,56 @@
 use super::*;
 
 impl Steps<'_, '_> {
+    /// Loads the primitives the checks of a step may need (within
+    /// [`Planner::nearby_nm`] of the ship, and a margin), when the ship has left the
+    /// margin of the last load. Where there are none, the distance to the nearest
+    /// primitive is kept instead: nothing needs loading again until the ship has come
+    /// that near, and the field needs no query while that is beyond its range.
     pub(super) fn refresh_nearby(&mut self) {
         let p = self.planner;
         let n = &mut self.nearby;
         if n.loaded && n.center.distance(self.position) <= n.valid_nm {
             return;
         }
-        let margin = (5.0 * p.step_nm).max(1.0);
+        let margin = if p.max_turn_deg.is_some() {
+            (5.0 * p.step_nm).max(1.0)
+        } else {
+            2.0 * p.step_nm
+        };
         n.center = self.position;
-        n.valid_nm = margin;
         n.prims.clear();
         p.index
-            .primitives_near(self.position, p.reach_nm + margin, &mut n.prims);
-        n.prims.sort_by_key(|q| q.obstacle);
+            .primitives_within(self.position, p.nearby_nm + margin, &mut n.prims);
+        if n.prims.is_empty() {
+            n.clear_nm = p.index.nearest_primitive_nm(self.position);
+            n.valid_nm = (n.clear_nm - p.nearby_nm).max(margin);
+        } else {
+            n.clear_nm = 0.0;
+            n.valid_nm = margin;
+        }
         n.loaded = true;
     }
 
-    /// The nearest point of each nearby obstacle within the detection range.
+    /// The nearest point of each obstacle within the detection range.
     pub(super) fn near_obstacles(&mut self) {
         self.near_obstacles_at(self.position);
     }
 
-    /// [`Steps::near_obstacles`] at `p`, within the nearby cache's margin of the ship.
+    /// [`Steps::near_obstacles`] at `p`, in the order of the obstacles: through the index
+    /// ([`crate::index::ObstacleIndex::nearest_each`]), unless the nearby cache knows
+    /// that nothing is within the range of `p`.
     fn near_obstacles_at(&mut self, p: Vec2) {
         self.scratch.clear();
         let range = self.planner.scenario.planner.detection_range_nm;
-        for group in self.nearby.prims.chunk_by(|a, b| a.obstacle == b.obstacle) {
-            let mut best: Option<Nearest> = None;
-            for q in group {
-                let n = q.nearest(p);
-                if best.is_none_or(|b| n.clearance_nm < b.clearance_nm) {
-                    best = Some(n);
-                }
-            }
-            if let Some(b) = best.filter(|b| b.clearance_nm < range) {
-                self.scratch.push(b);
-            }
+        let n = &self.nearby;
+        if n.loaded && n.clear_nm - n.center.distance(p) >= range {
+            return;
         }
+        self.planner
+            .index
+            .nearest_each(p, range, &mut self.nearest_each);
+        self.scratch
+            .extend(self.nearest_each.iter().map(|&(_, near)| near));
     }
 
     /// The field's force at the ship towards `target`.
