@@ -9,6 +9,7 @@ use std::f64::consts::TAU;
 use std::hint::black_box;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use seafield::index::ObstacleIndex;
 use seafield::{Goal, Obstacle, Planner, PlannerConfig, Polygon, Scenario, Ship, Vec2};
 
 /// A star-shaped island of `n` vertices about `c`, mean radius `r`: the radius is a sum of
@@ -80,14 +81,16 @@ fn scenario(obstacles: Vec<Obstacle>, start: Vec2, course: f64, goal: Vec2) -> S
 }
 
 /// The point of the island's coast nearest due south of its centre, and `off` Nm south
-/// of it.
+/// of it (through the index: a scan of a million-vertex ring per probe would make the
+/// set-up cost minutes).
 fn off_the_coast(obstacles: &[Obstacle], off: f64) -> Vec2 {
+    let index = ObstacleIndex::new(obstacles);
     let mut y = 40.0;
-    while obstacles[0].contains(Vec2::new(0.0, y)) {
+    while index.containing(Vec2::new(0.0, y)).is_some() {
         y -= 0.01;
     }
     let mut p = Vec2::new(0.0, y);
-    while obstacles[0].clearance_nm(p) < off {
+    while index.nearest(p).is_some_and(|n| n.clearance_nm < off) {
         p.y -= 0.01;
     }
     p
