@@ -33,13 +33,57 @@ pub enum Shape {
     },
 }
 
-/// A circle or a polygon edge, with the index of the obstacle it belongs to.
+/// A circle or a polygon edge, with the index of the obstacle it belongs to and where in
+/// it the primitive is.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Primitive {
     /// Index into the scenario's obstacles.
     pub obstacle: usize,
+    /// The ring of a polygon the edge is on: 0 for the outer ring, `k + 1` for hole `k`;
+    /// 0 for a line's segment and a circle.
+    pub part: u32,
+    /// The edge's place in its ring (edge `k` starts at vertex `k`) or the segment's in
+    /// its line; 0 for a circle.
+    pub edge: u32,
     /// The geometry.
     pub shape: Shape,
+}
+
+/// Appends the primitives of obstacle `obstacle`, `o`, to `out`: a circle whole, a
+/// polygon's edges ring by ring (the outer ring's, then each hole's, as
+/// [`crate::Polygon::edges`] gives them), a line's segments (a line of one point as a
+/// circle of radius 0).
+pub fn primitives_of(obstacle: usize, o: &Obstacle, out: &mut Vec<Primitive>) {
+    let circle = |center: Vec2, radius_nm: f64| Primitive {
+        obstacle,
+        part: 0,
+        edge: 0,
+        shape: Shape::Circle { center, radius_nm },
+    };
+    let edge = |part: usize, edge: usize, a: Vec2, b: Vec2| Primitive {
+        obstacle,
+        part: part as u32,
+        edge: edge as u32,
+        shape: Shape::Edge { a, b },
+    };
+    match o {
+        Obstacle::Circle(c) => out.push(circle(c.center, c.radius_nm)),
+        Obstacle::Polygon(p) => {
+            let rings = std::iter::once(p.vertices()).chain(p.holes().iter().map(|h| h.vertices()));
+            for (part, v) in rings.enumerate() {
+                let n = v.len();
+                out.extend((0..n).map(|k| edge(part, k, v[k], v[(k + 1) % n])));
+            }
+        }
+        Obstacle::Line(l) => match l.points() {
+            [only] => out.push(circle(*only, 0.0)),
+            pts => out.extend(
+                pts.windows(2)
+                    .enumerate()
+                    .map(|(k, w)| edge(0, k, w[0], w[1])),
+            ),
+        },
+    }
 }
 
 impl Primitive {
@@ -187,32 +231,7 @@ impl<'a> ObstacleIndex<'a> {
                 obstacle: i,
                 envelope: AABB::from_corners([lo.x, lo.y], [hi.x, hi.y]),
             });
-            match o {
-                Obstacle::Circle(c) => prims.push(Primitive {
-                    obstacle: i,
-                    shape: Shape::Circle {
-                        center: c.center,
-                        radius_nm: c.radius_nm,
-                    },
-                }),
-                Obstacle::Polygon(p) => prims.extend(p.edges().map(|(a, b)| Primitive {
-                    obstacle: i,
-                    shape: Shape::Edge { a, b },
-                })),
-                Obstacle::Line(l) => match l.points() {
-                    [only] => prims.push(Primitive {
-                        obstacle: i,
-                        shape: Shape::Circle {
-                            center: *only,
-                            radius_nm: 0.0,
-                        },
-                    }),
-                    _ => prims.extend(l.segments().map(|(a, b)| Primitive {
-                        obstacle: i,
-                        shape: Shape::Edge { a, b },
-                    })),
-                },
-            }
+            primitives_of(i, o, &mut prims);
         }
         ObstacleIndex {
             obstacles,

@@ -85,7 +85,7 @@ use topology::*;
 use visibility::*;
 
 use crate::geometry::Vec2;
-use crate::index::{Primitive, Shape};
+use crate::index::{Primitive, Shape, primitives_of};
 use crate::obstacle::{Obstacle, Polygon};
 use crate::plan::{Endpoint, UnreachableReason};
 
@@ -253,6 +253,8 @@ impl Guide {
                     circles.push((c.center, r));
                     primitives.push(Primitive {
                         obstacle: i,
+                        part: 0,
+                        edge: 0,
                         shape: Shape::Circle {
                             center: c.center,
                             radius_nm: r,
@@ -270,10 +272,7 @@ impl Guide {
                         });
                         start += len;
                     }
-                    primitives.extend(p.edges().map(|(a, b)| Primitive {
-                        obstacle: i,
-                        shape: Shape::Edge { a, b },
-                    }));
+                    primitives_of(i, o, &mut primitives);
                     debug_assert_eq!(start, primitives.len());
                     boxes.push(BoxEntry {
                         envelope: AABB::from_corners([lo.x, lo.y], [hi.x, hi.y]),
@@ -290,25 +289,14 @@ impl Guide {
                 }
                 Obstacle::Line(l) => {
                     let pts = l.points();
-                    if let [only] = pts {
-                        primitives.push(Primitive {
-                            obstacle: i,
-                            shape: Shape::Circle {
-                                center: *only,
-                                radius_nm: 0.0,
-                            },
-                        });
-                    } else {
+                    if pts.len() != 1 {
                         runs.push(Run {
                             start: primitives.len(),
                             len: pts.len() - 1,
                             closed: false,
                         });
-                        primitives.extend(l.segments().map(|(a, b)| Primitive {
-                            obstacle: i,
-                            shape: Shape::Edge { a, b },
-                        }));
                     }
+                    primitives_of(i, o, &mut primitives);
                     // A zero-width ring, out along the line and back: its ends are spikes
                     // that turn by π, and each bend is a convex corner on one of the passes.
                     let back = pts.iter().rev().skip(1).take(pts.len().saturating_sub(2));
