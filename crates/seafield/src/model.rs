@@ -421,6 +421,22 @@ impl Scenario {
     /// [`MAX_STEP_NM`], and a start or goal inside an obstacle or closer to one than the
     /// safety distance.
     pub fn validate(&self) -> Result<(), ValidationError> {
+        self.validate_checking(Crossings::Check)
+    }
+
+    /// [`Scenario::validate`] but for the crossings of polygons' rings, which the caller
+    /// then looks for through its own index of the edges
+    /// ([`crate::index::ObstacleIndex::rings_cross`]): the planner builds one tree of the
+    /// edges, not one for validation and another to plan with. When it finds one, or when
+    /// this finds anything, [`Scenario::validate`] says which error comes first.
+    ///
+    /// # Errors
+    /// As [`Scenario::validate`], less those of crossing rings.
+    pub(crate) fn validate_but_crossings(&self) -> Result<(), ValidationError> {
+        self.validate_checking(Crossings::Skip)
+    }
+
+    fn validate_checking(&self, crossings: Crossings) -> Result<(), ValidationError> {
         let s = &self.ship;
         finite_point("ship.position", s.position)?;
         finite("ship.course", s.course_deg)?;
@@ -432,7 +448,7 @@ impl Scenario {
         positive("goal.radius", self.goal.radius_nm)?;
         self.planner.validate()?;
         for (i, o) in self.obstacles.iter().enumerate() {
-            validate_obstacle(i, o)?;
+            validate_obstacle(i, o, crossings)?;
         }
         self.validate_step()?;
         for (i, v) in self.vessels.iter().enumerate() {
@@ -662,22 +678,35 @@ impl Scenario {
     }
 }
 
-fn validate_obstacle(i: usize, o: &Obstacle) -> Result<(), ValidationError> {
+/// Whether a validation looks for crossing rings itself.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+enum Crossings {
+    Check,
+    Skip,
+}
+
+fn validate_obstacle(i: usize, o: &Obstacle, crossings: Crossings) -> Result<(), ValidationError> {
     match o {
         Obstacle::Circle(Circle { center, radius_nm }) => {
             finite_point(&format!("obstacles[{i}].center"), *center)?;
             distance(&format!("obstacles[{i}].radius"), *radius_nm)
         }
         Obstacle::Polygon(p) => {
-            validate_ring(&format!("obstacles[{i}].vertices"), p, "vertices")?;
+            validate_ring(
+                &format!("obstacles[{i}].vertices"),
+                p,
+                "vertices",
+                crossings,
+            )?;
             for (j, h) in p.holes().iter().enumerate() {
                 validate_ring(
                     &format!("obstacles[{i}].holes[{j}]"),
                     h,
                     &format!("holes[{j}]"),
+                    crossings,
                 )?;
             }
-            validate_holes(i, p)
+            validate_holes(i, p, crossings)
         }
         Obstacle::Line(l) => {
             let field = format!("obstacles[{i}].points");
@@ -700,7 +729,12 @@ fn validate_obstacle(i: usize, o: &Obstacle) -> Result<(), ValidationError> {
 
 /// One ring of a polygon (the outer ring, or a hole's, `name` as written in errors:
 /// `vertices`, `holes[2]`): finite, at least 3 distinct vertices, simple, non-zero area.
-fn validate_ring(field: &str, p: &Polygon, name: &str) -> Result<(), ValidationError> {
+fn validate_ring(
+    field: &str,
+    p: &Polygon,
+    name: &str,
+    crossings: Crossings,
+) -> Result<(), ValidationError> {
     let v = p.vertices();
     for q in v {
         finite_point(field, *q)?;
@@ -721,7 +755,10 @@ fn validate_ring(field: &str, p: &Polygon, name: &str) -> Result<(), ValidationE
         };
         return Err(bad(field, value, format!("{what} needs at least 3")));
     }
-    if let Some((a, b)) = p.self_intersection() {
+    if let Some((a, b)) = (crossings == Crossings::Check)
+        .then(|| p.self_intersection())
+        .flatten()
+    {
         let (a, b) = (p.written_edge(a), p.written_edge(b));
         let edge = |j: usize| format!("{name}[{j}] to {name}[{}]", (j + 1) % written);
         return Err(bad(
@@ -747,7 +784,7 @@ fn validate_ring(field: &str, p: &Polygon, name: &str) -> Result<(), ValidationE
 
 /// The holes of polygon `obstacles[i]`, each already a valid ring: inside the outer ring,
 /// not inside another hole, and no two rings sharing a point.
-fn validate_holes(i: usize, p: &Polygon) -> Result<(), ValidationError> {
+fn validate_holes(i: usize, p: &Polygon, crossings: Crossings) -> Result<(), ValidationError> {
     let holes = p.holes();
     if holes.is_empty() {
         return Ok(());
@@ -763,7 +800,10 @@ fn validate_holes(i: usize, p: &Polygon) -> Result<(), ValidationError> {
         }
     };
     let ring = |r: usize| if r == 0 { p } else { &holes[r - 1] };
-    if let Some(((ra, ea), (rb, eb))) = crate::obstacle::first_crossing(&rings, &closed) {
+    if let Some(((ra, ea), (rb, eb))) = (crossings == Crossings::Check)
+        .then(|| crate::obstacle::first_crossing(&rings, &closed))
+        .flatten()
+    {
         // Report it on the later ring (a hole), naming the edge of each as written.
         let edge = |r: usize, k: usize| {
             let poly = ring(r);
