@@ -8,7 +8,9 @@
 //! # Units
 //! Nm in the local plane.
 
-use rstar::{AABB, ParentNode, PointDistance, RTree, RTreeNode, RTreeObject};
+use rstar::{
+    AABB, Envelope, ParentNode, PointDistance, RTree, RTreeNode, RTreeObject, SelectionFunction,
+};
 
 use crate::geometry::{Vec2, closest_on_segment, point_segment_distance, segment_segment_distance};
 use crate::obstacle::{Nearest, Obstacle};
@@ -123,6 +125,90 @@ impl Primitive {
             }
             Shape::Edge { a: c, b: d } => segment_segment_distance(a, b, c, d),
         }
+    }
+}
+
+impl Primitive {
+    /// Distance in Nm from this primitive to the annulus `inner_nm <= |x − center| <=
+    /// outer_nm` (0 when they meet).
+    pub fn annulus_distance_nm(&self, center: Vec2, inner_nm: f64, outer_nm: f64) -> f64 {
+        let (dmin, dmax, shrink) = match self.shape {
+            Shape::Circle {
+                center: c,
+                radius_nm,
+            } => {
+                let d = c.distance(center);
+                (d, d, radius_nm)
+            }
+            Shape::Edge { a, b } => {
+                let dmin = point_segment_distance(center, a, b);
+                (dmin, a.distance(center).max(b.distance(center)), 0.0)
+            }
+        };
+        (annulus_gap(dmin, dmax, inner_nm, outer_nm) - shrink).max(0.0)
+    }
+}
+
+/// The gap between distances `dmin..=dmax` from a centre and the annulus `inner..=outer`
+/// about it.
+fn annulus_gap(dmin: f64, dmax: f64, inner: f64, outer: f64) -> f64 {
+    if dmax < inner {
+        inner - dmax
+    } else if dmin > outer {
+        dmin - outer
+    } else {
+        0.0
+    }
+}
+
+/// Selects the primitives nearer than `clearance` to segment `a`–`b`
+/// ([`ObstacleIndex::segment_near`]).
+struct SegmentNear {
+    a: Vec2,
+    b: Vec2,
+    clearance: f64,
+    /// The segment's box grown by the clearance and a margin above rounding.
+    reach: AABB<[f64; 2]>,
+}
+
+impl SelectionFunction<Primitive> for SegmentNear {
+    fn should_unpack_parent(&self, envelope: &AABB<[f64; 2]>) -> bool {
+        envelope.intersects(&self.reach)
+    }
+    fn should_unpack_leaf(&self, leaf: &Primitive) -> bool {
+        leaf.envelope().intersects(&self.reach)
+            && leaf.segment_clearance_nm(self.a, self.b) < self.clearance
+    }
+}
+
+/// Selects the primitives nearer than `clearance` to an annulus
+/// ([`ObstacleIndex::annulus_near`]).
+struct AnnulusNear {
+    center: Vec2,
+    inner: f64,
+    outer: f64,
+    clearance: f64,
+}
+
+impl SelectionFunction<Primitive> for AnnulusNear {
+    fn should_unpack_parent(&self, envelope: &AABB<[f64; 2]>) -> bool {
+        // Every point of the box is between its nearest and farthest corner distances.
+        let c = [self.center.x, self.center.y];
+        let (lo, hi) = (envelope.lower(), envelope.upper());
+        let far = Vec2::new(
+            (c[0] - lo[0]).abs().max((hi[0] - c[0]).abs()),
+            (c[1] - lo[1]).abs().max((hi[1] - c[1]).abs()),
+        );
+        let gap = annulus_gap(
+            envelope.distance_2(&c).sqrt(),
+            far.norm(),
+            self.inner,
+            self.outer,
+        );
+        gap < self.clearance * (1.0 + 1e-9) + 1e-12 * (1.0 + far.norm())
+    }
+    fn should_unpack_leaf(&self, leaf: &Primitive) -> bool {
+        leaf.annulus_distance_nm(self.center, self.inner, self.outer) < self.clearance
     }
 }
 
@@ -276,6 +362,49 @@ impl<'a> ObstacleIndex<'a> {
                     !next && crate::geometry::segments_intersect(a, b, c, d)
                 })
         })
+    }
+
+    /// True when some primitive comes nearer than `clearance_nm` to segment `a`–`b`
+    /// ([`Primitive::segment_clearance_nm`]; a polygon's interior is not considered, so
+    /// for a segment from a point outside every polygon this is its clearance). Only the
+    /// branches whose boxes come within the clearance of the segment's box are entered.
+    pub fn segment_near(&self, a: Vec2, b: Vec2, clearance_nm: f64) -> bool {
+        let grow = clearance_nm * (1.0 + 1e-9) + 1e-12 * (1.0 + a.norm().max(b.norm()));
+        let reach = AABB::from_corners(
+            [a.x.min(b.x) - grow, a.y.min(b.y) - grow],
+            [a.x.max(b.x) + grow, a.y.max(b.y) + grow],
+        );
+        let sel = SegmentNear {
+            a,
+            b,
+            clearance: clearance_nm,
+            reach,
+        };
+        self.primitives
+            .locate_with_selection_function(sel)
+            .next()
+            .is_some()
+    }
+
+    /// True when some primitive comes nearer than `clearance_nm` to the annulus
+    /// `inner_nm <= |x − center| <= outer_nm` ([`Primitive::annulus_distance_nm`]).
+    pub fn annulus_near(
+        &self,
+        center: Vec2,
+        inner_nm: f64,
+        outer_nm: f64,
+        clearance_nm: f64,
+    ) -> bool {
+        let sel = AnnulusNear {
+            center,
+            inner: inner_nm,
+            outer: outer_nm,
+            clearance: clearance_nm,
+        };
+        self.primitives
+            .locate_with_selection_function(sel)
+            .next()
+            .is_some()
     }
 
     /// Appends to `out` every primitive whose clearance from `p` is at most `range_nm`
@@ -781,5 +910,39 @@ mod tests {
             );
         }
         assert!(crossing > 50, "only {crossing} crossing polygons");
+    }
+
+    #[test]
+    fn segment_near_and_annulus_near_match_a_scan_of_every_primitive() {
+        let obstacles = chart(9);
+        let index = ObstacleIndex::new(&obstacles);
+        let mut all = Vec::new();
+        for (i, o) in obstacles.iter().enumerate() {
+            primitives_of(i, o, &mut all);
+        }
+        let mut s = 17u64;
+        let (mut near_segments, mut near_annuli) = (0, 0);
+        for k in 0..500 {
+            let a = Vec2::new(rng(&mut s) * 48.0 - 4.0, rng(&mut s) * 50.0 - 4.0);
+            let b = a + Vec2::new(rng(&mut s) - 0.5, rng(&mut s) - 0.5) * [0.2, 3.0][k % 2];
+            let c = [0.1, 1.0, 2.5][k % 3];
+            let brute = all.iter().any(|q| q.segment_clearance_nm(a, b) < c);
+            assert_eq!(index.segment_near(a, b, c), brute, "{a:?}-{b:?} within {c}");
+            near_segments += usize::from(brute);
+            let outer = 0.2 + 2.0 * rng(&mut s);
+            let inner = outer * rng(&mut s);
+            let brute = all
+                .iter()
+                .any(|q| q.annulus_distance_nm(a, inner, outer) < c);
+            assert_eq!(
+                index.annulus_near(a, inner, outer, c),
+                brute,
+                "annulus at {a:?}"
+            );
+            near_annuli += usize::from(brute);
+        }
+        // Both answers are exercised.
+        assert!((100..450).contains(&near_segments), "{near_segments}");
+        assert!((100..450).contains(&near_annuli), "{near_annuli}");
     }
 }
