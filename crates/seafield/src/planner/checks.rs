@@ -128,8 +128,7 @@ impl Steps<'_, '_> {
 
     pub(super) fn admissible(&self, course_deg: f64) -> Option<Vec2> {
         let to = self.position + course_to_unit(course_deg) * self.planner.step_nm;
-        (self.step_safe(to) && self.planner.state_safe(&self.nearby.prims, to, course_deg))
-            .then_some(to)
+        (self.step_safe(to) && self.planner.state_safe(to, course_deg)).then_some(to)
     }
 
     /// The admissible course nearest to `desired_deg` within the turn limit, and where

@@ -86,11 +86,9 @@ pub struct Planner<'a> {
     max_turn_deg: Option<f64>,
     /// Radius of the hardest-turn orbit, Nm (0 without a limit).
     orbit_radius_nm: f64,
-    /// Candidate primitives must be gathered this far around the ship, Nm.
-    reach_nm: f64,
-    /// The ship's nearby cache holds the primitives this near it, Nm: `reach_nm` for a
-    /// turn-limited ship (its orbits and straight runs), else a bound on what one step
-    /// can come near (the safety distance, a step and the slack).
+    /// The ship's nearby cache holds the primitives this near it, Nm: a bound on what
+    /// one step can come near (the safety distance, a step and the slack). A turn-limited
+    /// ship's orbits and straight runs ask the index themselves ([`safety`]).
     nearby_nm: f64,
     /// Steps without progress that make a stall.
     stall_window: usize,
@@ -162,9 +160,6 @@ impl<'a> Planner<'a> {
             Some(_) => ((options.straight_run_nm * scale / step_nm).ceil() as usize).clamp(1, 400),
             None => 0,
         };
-        let reach_nm = cfg.detection_range_nm.max(
-            cfg.safety_distance_nm + step_nm * (1 + straight_run) as f64 + 2.0 * orbit_radius_nm,
-        ) + step_nm;
         let stall_window =
             ((3.0 * cfg.detection_range_nm / step_nm).ceil() as usize).clamp(20, 400);
         let coordinates = [scenario.ship.position, scenario.goal.position]
@@ -173,10 +168,7 @@ impl<'a> Planner<'a> {
         let slack_nm = options.clearance_slack * cfg.safety_distance_nm.max(step_nm)
             + 16.0 * f64::EPSILON * coordinates;
         // At least the reach of `Steps::gather_close`, which picks what it needs from it.
-        let nearby_nm = match max_turn_deg {
-            Some(_) => reach_nm,
-            None => cfg.safety_distance_nm + step_nm * (1.0 + 1e-6) + 4.0 * slack_nm,
-        };
+        let nearby_nm = cfg.safety_distance_nm + step_nm * (1.0 + 1e-6) + 4.0 * slack_nm;
         Ok(Planner {
             scenario,
             index,
@@ -184,7 +176,6 @@ impl<'a> Planner<'a> {
             step_nm,
             max_turn_deg,
             orbit_radius_nm,
-            reach_nm,
             nearby_nm,
             stall_window,
             straight_run,
@@ -400,13 +391,10 @@ impl<'a> Planner<'a> {
         let Some(turn) = self.max_turn_deg else {
             return false;
         };
-        let mut prims = Vec::new();
-        self.index
-            .primitives_near(self.target, self.reach_nm, &mut prims);
         !(0..16).any(|k| {
             let c = 22.5 * k as f64;
-            self.orbit_safe(&prims, self.target, c + turn, 1.0)
-                || self.orbit_safe(&prims, self.target, c - turn, -1.0)
+            self.orbit_safe(self.target, c + turn, 1.0)
+                || self.orbit_safe(self.target, c - turn, -1.0)
         })
     }
 
@@ -871,7 +859,7 @@ impl<'p, 'a> Steps<'p, 'a> {
         // out by a search first.
         if self.step == 0
             && pl.max_turn_deg.is_some()
-            && !pl.state_safe(&self.nearby.prims, self.position, self.course_deg)
+            && !pl.state_safe(self.position, self.course_deg)
             && self.maneuver(false)
         {
             return;

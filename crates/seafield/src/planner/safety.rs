@@ -1,30 +1,27 @@
 //! The safety checks every step passes: clearance of a segment, of an orbit at the
 //! tightest turn, and of a state (an orbit, a straight run to one, or to the goal).
 //!
+//! Each is a query of the obstacle index bounded by what it checks (a segment, an
+//! annulus), so its cost is that of the primitives near it, however long the coast.
+//!
 //! # Units
 //! Nm, degrees true.
 
 use super::Planner;
 use crate::geometry::Vec2;
-use crate::index::{Primitive, Shape};
 use crate::units::course_to_unit;
 
 impl Planner<'_> {
-    /// True when segment `a`–`b` keeps the safety distance from all of `prims`.
-    pub(super) fn segment_safe(&self, prims: &[Primitive], a: Vec2, b: Vec2) -> bool {
+    /// True when segment `a`–`b`, from a point outside every obstacle, keeps the safety
+    /// distance from every obstacle.
+    pub(super) fn segment_safe(&self, a: Vec2, b: Vec2) -> bool {
         let min = self.safety_nm() + self.slack_nm;
-        prims.iter().all(|q| q.segment_clearance_nm(a, b) >= min)
+        !self.index.segment_near(a, b, min)
     }
 
     /// True when the hardest-turn orbit through `p`, whose next chord has course
     /// `next_deg` and turns to `side` (+1 starboard, −1 port), keeps the safety distance.
-    pub(super) fn orbit_safe(
-        &self,
-        prims: &[Primitive],
-        p: Vec2,
-        next_deg: f64,
-        side: f64,
-    ) -> bool {
+    pub(super) fn orbit_safe(&self, p: Vec2, next_deg: f64, side: f64) -> bool {
         let pl = self;
         let Some(turn) = pl.max_turn_deg else {
             return true;
@@ -38,9 +35,7 @@ impl Planner<'_> {
             p + chord * (pl.step_nm / 2.0) + normal * (r * (turn.to_radians() / 2.0).cos());
         let inner = r * (turn.to_radians() / 2.0).cos();
         let min = pl.safety_nm() + pl.slack_nm;
-        prims
-            .iter()
-            .all(|q| annulus_distance(q, center, inner, r) >= min)
+        !pl.index.annulus_near(center, inner, r, min)
     }
 
     /// True when the state reached by a step on `course` keeps a safe orbit.
@@ -51,13 +46,13 @@ impl Planner<'_> {
     /// run of k steps leads, one step straight on, to a state with a run of k − 1. A state
     /// from which a straight run, checked, arrives at the goal is safe too: a ship that
     /// has arrived need not turn, so it may sail into a bay too narrow to turn in.
-    pub(super) fn state_safe(&self, prims: &[Primitive], to: Vec2, course_deg: f64) -> bool {
+    pub(super) fn state_safe(&self, to: Vec2, course_deg: f64) -> bool {
         let Some(turn) = self.max_turn_deg else {
             return true;
         };
         let orbit = |p: Vec2| {
-            self.orbit_safe(prims, p, course_deg + turn, 1.0)
-                || self.orbit_safe(prims, p, course_deg - turn, -1.0)
+            self.orbit_safe(p, course_deg + turn, 1.0)
+                || self.orbit_safe(p, course_deg - turn, -1.0)
         };
         if orbit(to) || self.arrives_straight(to, course_deg) {
             return true;
@@ -66,7 +61,7 @@ impl Planner<'_> {
         let mut p = to;
         for _ in 0..self.straight_run {
             let q = p + step;
-            if !self.segment_safe(prims, p, q) {
+            if !self.segment_safe(p, q) {
                 return false;
             }
             if orbit(q) {
@@ -99,34 +94,14 @@ impl Planner<'_> {
     }
 }
 
-/// Distance from a primitive to the annulus `inner <= |x − center| <= outer`, Nm.
-pub(super) fn annulus_distance(q: &Primitive, center: Vec2, inner: f64, outer: f64) -> f64 {
-    let (dmin, dmax, shrink) = match q.shape {
-        Shape::Circle {
-            center: c,
-            radius_nm,
-        } => {
-            let d = c.distance(center);
-            (d, d, radius_nm)
-        }
-        Shape::Edge { a, b } => {
-            let dmin = crate::geometry::point_segment_distance(center, a, b);
-            (dmin, a.distance(center).max(b.distance(center)), 0.0)
-        }
-    };
-    let gap = if dmax < inner {
-        inner - dmax
-    } else if dmin > outer {
-        dmin - outer
-    } else {
-        0.0
-    };
-    (gap - shrink).max(0.0)
-}
-
 #[cfg(test)]
 mod tests {
-    use super::*;
+    use crate::geometry::Vec2;
+    use crate::index::{Primitive, Shape};
+
+    fn annulus_distance(q: &Primitive, center: Vec2, inner: f64, outer: f64) -> f64 {
+        q.annulus_distance_nm(center, inner, outer)
+    }
 
     #[test]
     fn annulus_distance_of_circles_and_edges() {

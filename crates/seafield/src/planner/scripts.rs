@@ -71,12 +71,7 @@ impl Steps<'_, '_> {
         };
         let clear = pl.safety_nm() + pl.slack_nm;
         let step_ok = |a: Vec2, b: Vec2| pl.index.segment_nearest_below(a, b, clear).is_none();
-        let mut prims = Vec::new();
-        let accept = |p: Vec2, c: f64| {
-            prims.clear();
-            pl.index.primitives_near(p, pl.reach_nm, &mut prims);
-            pl.state_safe(&prims, p, c)
-        };
+        let accept = |p: Vec2, c: f64| pl.state_safe(p, c);
         let found = maneuver::search(
             self.position,
             self.course_deg,
@@ -142,9 +137,7 @@ impl Steps<'_, '_> {
             return false;
         };
         // The state it ends in is safe (it will sail the mid-line on).
-        let mut prims = Vec::new();
-        pl.index.primitives_near(last, pl.reach_nm, &mut prims);
-        if !pl.state_safe(&prims, last, last_course) {
+        if !pl.state_safe(last, last_course) {
             return false;
         }
         let then = Box::new(std::mem::replace(&mut self.mode, Mode::Field));

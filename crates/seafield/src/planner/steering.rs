@@ -4,8 +4,8 @@
 use super::*;
 
 impl Steps<'_, '_> {
-    /// Loads the primitives the checks of a step may need (within
-    /// [`Planner::nearby_nm`] of the ship, and a margin), when the ship has left the
+    /// Loads the primitives a step may come near (within [`Planner::nearby_nm`] of the
+    /// ship, and a margin), when the ship has left the
     /// margin of the last load. Where there are none, the distance to the nearest
     /// primitive is kept instead: nothing needs loading again until the ship has come
     /// that near, and the field needs no query while that is beyond its range.
@@ -15,11 +15,7 @@ impl Steps<'_, '_> {
         if n.loaded && n.center.distance(self.position) <= n.valid_nm {
             return;
         }
-        let margin = if p.max_turn_deg.is_some() {
-            (5.0 * p.step_nm).max(1.0)
-        } else {
-            2.0 * p.step_nm
-        };
+        let margin = 2.0 * p.step_nm;
         n.center = self.position;
         n.prims.clear();
         p.index
