@@ -421,22 +421,6 @@ impl Scenario {
     /// [`MAX_STEP_NM`], and a start or goal inside an obstacle or closer to one than the
     /// safety distance.
     pub fn validate(&self) -> Result<(), ValidationError> {
-        self.validate_checking(Crossings::Check)
-    }
-
-    /// [`Scenario::validate`] but for the crossings of polygons' rings, which the caller
-    /// then looks for through its own index of the edges
-    /// ([`crate::index::ObstacleIndex::rings_cross`]): the planner builds one tree of the
-    /// edges, not one for validation and another to plan with. When it finds one, or when
-    /// this finds anything, [`Scenario::validate`] says which error comes first.
-    ///
-    /// # Errors
-    /// As [`Scenario::validate`], less those of crossing rings.
-    pub(crate) fn validate_but_crossings(&self) -> Result<(), ValidationError> {
-        self.validate_checking(Crossings::Skip)
-    }
-
-    fn validate_checking(&self, crossings: Crossings) -> Result<(), ValidationError> {
         let s = &self.ship;
         finite_point("ship.position", s.position)?;
         finite("ship.course", s.course_deg)?;
@@ -448,7 +432,7 @@ impl Scenario {
         positive("goal.radius", self.goal.radius_nm)?;
         self.planner.validate()?;
         for (i, o) in self.obstacles.iter().enumerate() {
-            validate_obstacle(i, o, crossings)?;
+            validate_obstacle(i, o)?;
         }
         self.validate_step()?;
         for (i, v) in self.vessels.iter().enumerate() {
@@ -678,35 +662,22 @@ impl Scenario {
     }
 }
 
-/// Whether a validation looks for crossing rings itself.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Crossings {
-    Check,
-    Skip,
-}
-
-fn validate_obstacle(i: usize, o: &Obstacle, crossings: Crossings) -> Result<(), ValidationError> {
+fn validate_obstacle(i: usize, o: &Obstacle) -> Result<(), ValidationError> {
     match o {
         Obstacle::Circle(Circle { center, radius_nm }) => {
             finite_point(&format!("obstacles[{i}].center"), *center)?;
             distance(&format!("obstacles[{i}].radius"), *radius_nm)
         }
         Obstacle::Polygon(p) => {
-            validate_ring(
-                &format!("obstacles[{i}].vertices"),
-                p,
-                "vertices",
-                crossings,
-            )?;
+            validate_ring(&format!("obstacles[{i}].vertices"), p, "vertices")?;
             for (j, h) in p.holes().iter().enumerate() {
                 validate_ring(
                     &format!("obstacles[{i}].holes[{j}]"),
                     h,
                     &format!("holes[{j}]"),
-                    crossings,
                 )?;
             }
-            validate_holes(i, p, crossings)
+            validate_holes(i, p)
         }
         Obstacle::Line(l) => {
             let field = format!("obstacles[{i}].points");
@@ -729,12 +700,7 @@ fn validate_obstacle(i: usize, o: &Obstacle, crossings: Crossings) -> Result<(),
 
 /// One ring of a polygon (the outer ring, or a hole's, `name` as written in errors:
 /// `vertices`, `holes[2]`): finite, at least 3 distinct vertices, simple, non-zero area.
-fn validate_ring(
-    field: &str,
-    p: &Polygon,
-    name: &str,
-    crossings: Crossings,
-) -> Result<(), ValidationError> {
+fn validate_ring(field: &str, p: &Polygon, name: &str) -> Result<(), ValidationError> {
     let v = p.vertices();
     for q in v {
         finite_point(field, *q)?;
@@ -755,10 +721,7 @@ fn validate_ring(
         };
         return Err(bad(field, value, format!("{what} needs at least 3")));
     }
-    if let Some((a, b)) = (crossings == Crossings::Check)
-        .then(|| p.self_intersection())
-        .flatten()
-    {
+    if let Some((a, b)) = p.self_intersection() {
         let (a, b) = (p.written_edge(a), p.written_edge(b));
         let edge = |j: usize| format!("{name}[{j}] to {name}[{}]", (j + 1) % written);
         return Err(bad(
@@ -784,7 +747,7 @@ fn validate_ring(
 
 /// The holes of polygon `obstacles[i]`, each already a valid ring: inside the outer ring,
 /// not inside another hole, and no two rings sharing a point.
-fn validate_holes(i: usize, p: &Polygon, crossings: Crossings) -> Result<(), ValidationError> {
+fn validate_holes(i: usize, p: &Polygon) -> Result<(), ValidationError> {
     let holes = p.holes();
     if holes.is_empty() {
         return Ok(());
@@ -800,10 +763,7 @@ fn validate_holes(i: usize, p: &Polygon, crossings: Crossings) -> Result<(), Val
         }
     };
     let ring = |r: usize| if r == 0 { p } else { &holes[r - 1] };
-    if let Some(((ra, ea), (rb, eb))) = (crossings == Crossings::Check)
-        .then(|| crate::obstacle::first_crossing(&rings, &closed))
-        .flatten()
-    {
+    if let Some(((ra, ea), (rb, eb))) = crate::obstacle::first_crossing(&rings, &closed) {
         // Report it on the later ring (a hole), naming the edge of each as written.
         let edge = |r: usize, k: usize| {
             let poly = ring(r);

@@ -131,7 +131,7 @@ impl<'a> Planner<'a> {
         scenario: &'a Scenario,
         options: PlannerOptions,
     ) -> Result<Self, ValidationError> {
-        let index = validated_index(scenario)?;
+        scenario.validate()?;
         let cfg = &scenario.planner;
         let step_nm = distance_nm(scenario.ship.speed_kn, cfg.time_step_s);
         if !(step_nm.is_finite() && step_nm > 0.0) {
@@ -171,7 +171,7 @@ impl<'a> Planner<'a> {
         let nearby_nm = cfg.safety_distance_nm + step_nm * (1.0 + 1e-6) + 4.0 * slack_nm;
         Ok(Planner {
             scenario,
-            index,
+            index: ObstacleIndex::new(&scenario.obstacles),
             field: FieldParams::new(cfg),
             step_nm,
             max_turn_deg,
@@ -410,20 +410,6 @@ impl<'a> Planner<'a> {
     fn safety_nm(&self) -> f64 {
         self.scenario.planner.safety_distance_nm
     }
-}
-
-/// Validates `scenario` ([`Scenario::validate`]) and indexes its obstacles, with one tree
-/// of their edges for both: the crossings of rings are looked for in the index.
-fn validated_index(scenario: &Scenario) -> Result<ObstacleIndex<'_>, ValidationError> {
-    if scenario.validate_but_crossings().is_err() {
-        // The full check says which error comes first (a crossing may come before).
-        scenario.validate()?;
-    }
-    let index = ObstacleIndex::new(&scenario.obstacles);
-    if index.rings_cross() {
-        scenario.validate()?;
-    }
-    Ok(index)
 }
 
 /// The polylines that edges form where one ends where the next begins (a ring's edges in
@@ -1118,40 +1104,5 @@ mod tests {
         }
         let m = crate::metrics::evaluate(&p.points, &s.obstacles);
         assert!(m.min_clearance.unwrap().clearance_nm >= 1.0);
-    }
-
-    #[test]
-    fn the_planner_refuses_what_validate_refuses_with_the_same_error() {
-        use crate::obstacle::Polygon;
-        let v = |pts: &[(f64, f64)]| pts.iter().map(|&(x, y)| Vec2::new(x, y)).collect();
-        let bow_tie = Obstacle::Polygon(Polygon::new(v(&[
-            (5.0, 5.0),
-            (6.0, 6.0),
-            (6.0, 5.0),
-            (5.0, 6.0),
-        ])));
-        let square = |x: f64| v(&[(x, 5.0), (x + 4.0, 5.0), (x + 4.0, 9.0), (x, 9.0)]);
-        let hole_over = Obstacle::Polygon(Polygon::with_holes(
-            square(-8.0),
-            vec![v(&[(-7.0, 6.0), (-3.0, 6.0), (-3.0, 7.0), (-7.0, 7.0)])],
-        ));
-        let nan = Obstacle::Circle(Circle {
-            center: Vec2::new(f64::NAN, 3.0),
-            radius_nm: 0.5,
-        });
-        let fine = Obstacle::Polygon(Polygon::new(square(10.0)));
-        for obstacles in [
-            vec![bow_tie.clone()],
-            vec![fine.clone(), hole_over.clone()],
-            // The crossing comes first, though a later obstacle is not finite.
-            vec![bow_tie.clone(), nan.clone()],
-            vec![nan, bow_tie],
-            vec![hole_over, fine.clone()],
-        ] {
-            let s = scenario(obstacles);
-            let want = s.validate().unwrap_err();
-            assert_eq!(Planner::new(&s).unwrap_err(), want);
-        }
-        assert!(Planner::new(&scenario(vec![fine])).is_ok());
     }
 }
