@@ -326,44 +326,6 @@ impl<'a> ObstacleIndex<'a> {
         }
     }
 
-    /// True when two edges of one polygon (of one ring or of two), not next to each other
-    /// on a ring, share a point: a ring that crosses or touches itself or another of its
-    /// polygon's, which [`crate::Scenario::validate`] refuses (with the same test,
-    /// [`crate::geometry::segments_intersect`], on the same pairs). Each edge is compared
-    /// with the edges whose boxes meet its own, through the tree: `O(n log n)` for rings
-    /// of edges short beside them. For valid rings (at least 3 vertices each).
-    pub fn rings_cross(&self) -> bool {
-        let ring_len = |o: usize, part: u32| match &self.obstacles[o] {
-            Obstacle::Polygon(p) => match part {
-                0 => p.vertices().len(),
-                k => p.holes()[k as usize - 1].vertices().len(),
-            },
-            _ => 0,
-        };
-        self.primitives.iter().any(|e| {
-            let Shape::Edge { a, b } = e.shape else {
-                return false;
-            };
-            if !matches!(self.obstacles[e.obstacle], Obstacle::Polygon(_)) {
-                return false;
-            }
-            let n = ring_len(e.obstacle, e.part) as u32;
-            self.primitives
-                .locate_in_envelope_intersecting(&e.envelope())
-                .any(|f| {
-                    let Shape::Edge { a: c, b: d } = f.shape else {
-                        return false;
-                    };
-                    if f.obstacle != e.obstacle || (f.part, f.edge) <= (e.part, e.edge) {
-                        return false;
-                    }
-                    let next = f.part == e.part
-                        && ((e.edge + 1) % n == f.edge || (f.edge + 1) % n == e.edge);
-                    !next && crate::geometry::segments_intersect(a, b, c, d)
-                })
-        })
-    }
-
     /// True when some primitive comes nearer than `clearance_nm` to segment `a`–`b`
     /// ([`Primitive::segment_clearance_nm`]; a polygon's interior is not considered, so
     /// for a segment from a point outside every polygon this is its clearance). Only the
@@ -825,91 +787,6 @@ mod tests {
             .unwrap();
         assert_eq!(got, vec![(0, first)]);
         assert!((first.clearance_nm - 2.0).abs() < 1e-12);
-    }
-
-    /// Every pair of edges of `p`'s rings, not next to each other on one ring, that meet.
-    fn crossing_by_brute_force(p: &Polygon) -> bool {
-        let rings: Vec<&[Vec2]> = std::iter::once(p.vertices())
-            .chain(p.holes().iter().map(|h| h.vertices()))
-            .collect();
-        let edges: Vec<(usize, usize, Vec2, Vec2)> = rings
-            .iter()
-            .enumerate()
-            .flat_map(|(r, v)| (0..v.len()).map(move |k| (r, k, v[k], v[(k + 1) % v.len()])))
-            .collect();
-        edges.iter().enumerate().any(|(i, &(r, k, a, b))| {
-            edges[i + 1..].iter().any(|&(q, j, c, d)| {
-                let n = rings[r].len();
-                let next = q == r && ((k + 1) % n == j || (j + 1) % n == k);
-                !next && crate::geometry::segments_intersect(a, b, c, d)
-            })
-        })
-    }
-
-    #[test]
-    fn rings_cross_matches_a_scan_of_every_pair_of_edges() {
-        let mut s = 11u64;
-        let mut crossing = 0;
-        for trial in 0..600 {
-            // A star of 5-12 vertices, some pushed across the centre (crossing), with a
-            // small square hole now and then, near or over the ring.
-            let n = 5 + trial % 8;
-            let ring: Vec<Vec2> = (0..n)
-                .map(|k| {
-                    let t = std::f64::consts::TAU * (k as f64 + 0.4 * rng(&mut s)) / n as f64;
-                    let r = if rng(&mut s) < 0.1 {
-                        -0.5
-                    } else {
-                        1.0 + rng(&mut s)
-                    };
-                    Vec2::new(t.cos(), t.sin()) * r
-                })
-                .collect();
-            let holes = if trial % 3 == 0 {
-                let c = Vec2::new(rng(&mut s) - 0.5, rng(&mut s) - 0.5) * 1.5;
-                let h = 0.1 + 0.4 * rng(&mut s);
-                vec![vec![
-                    c,
-                    c + Vec2::new(h, 0.0),
-                    c + Vec2::new(h, h),
-                    c + Vec2::new(0.0, h),
-                ]]
-            } else {
-                vec![]
-            };
-            let poly = Polygon::with_holes(ring, holes);
-            if poly.vertices().len() < 3 {
-                continue;
-            }
-            let brute = crossing_by_brute_force(&poly);
-            crossing += usize::from(brute);
-            // A line that crosses itself and a circle over the polygon do not count.
-            let obstacles = vec![
-                Obstacle::Circle(Circle {
-                    center: Vec2::ZERO,
-                    radius_nm: 0.5,
-                }),
-                Obstacle::Line(Polyline::new(vec![
-                    Vec2::new(-2.0, -2.0),
-                    Vec2::new(2.0, 2.0),
-                    Vec2::new(2.0, -2.0),
-                    Vec2::new(-2.0, 2.0),
-                ])),
-                Obstacle::Polygon(poly.clone()),
-            ];
-            let index = ObstacleIndex::new(&obstacles);
-            assert_eq!(index.rings_cross(), brute, "trial {trial}: {poly:?}");
-            // The validator's own search agrees.
-            let mut rings: Vec<&[Vec2]> = vec![poly.vertices()];
-            rings.extend(poly.holes().iter().map(|h| h.vertices()));
-            let closed = vec![true; rings.len()];
-            assert_eq!(
-                crate::obstacle::first_crossing(&rings, &closed).is_some(),
-                brute,
-                "trial {trial}"
-            );
-        }
-        assert!(crossing > 50, "only {crossing} crossing polygons");
     }
 
     #[test]
