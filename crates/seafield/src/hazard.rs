@@ -71,8 +71,6 @@ mod tests {
     fn a_static_hazard_ignores_time_and_a_vessel_does_not() {
         let c = Primitive {
             obstacle: 0,
-            part: 0,
-            edge: 0,
             shape: Shape::Circle {
                 center: Vec2::new(0.0, 5.0),
                 radius_nm: 1.0,

@@ -35,18 +35,11 @@ pub enum Shape {
     },
 }
 
-/// A circle or a polygon edge, with the index of the obstacle it belongs to and where in
-/// it the primitive is.
+/// A circle or a polygon edge, with the index of the obstacle it belongs to.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Primitive {
     /// Index into the scenario's obstacles.
     pub obstacle: usize,
-    /// The ring of a polygon the edge is on: 0 for the outer ring, `k + 1` for hole `k`;
-    /// 0 for a line's segment and a circle.
-    pub part: u32,
-    /// The edge's place in its ring (edge `k` starts at vertex `k`) or the segment's in
-    /// its line; 0 for a circle.
-    pub edge: u32,
     /// The geometry.
     pub shape: Shape,
 }
@@ -58,32 +51,18 @@ pub struct Primitive {
 pub fn primitives_of(obstacle: usize, o: &Obstacle, out: &mut Vec<Primitive>) {
     let circle = |center: Vec2, radius_nm: f64| Primitive {
         obstacle,
-        part: 0,
-        edge: 0,
         shape: Shape::Circle { center, radius_nm },
     };
-    let edge = |part: usize, edge: usize, a: Vec2, b: Vec2| Primitive {
+    let edge = |a: Vec2, b: Vec2| Primitive {
         obstacle,
-        part: part as u32,
-        edge: edge as u32,
         shape: Shape::Edge { a, b },
     };
     match o {
         Obstacle::Circle(c) => out.push(circle(c.center, c.radius_nm)),
-        Obstacle::Polygon(p) => {
-            let rings = std::iter::once(p.vertices()).chain(p.holes().iter().map(|h| h.vertices()));
-            for (part, v) in rings.enumerate() {
-                let n = v.len();
-                out.extend((0..n).map(|k| edge(part, k, v[k], v[(k + 1) % n])));
-            }
-        }
+        Obstacle::Polygon(p) => out.extend(p.edges().map(|(a, b)| edge(a, b))),
         Obstacle::Line(l) => match l.points() {
             [only] => out.push(circle(*only, 0.0)),
-            pts => out.extend(
-                pts.windows(2)
-                    .enumerate()
-                    .map(|(k, w)| edge(0, k, w[0], w[1])),
-            ),
+            _ => out.extend(l.segments().map(|(a, b)| edge(a, b))),
         },
     }
 }

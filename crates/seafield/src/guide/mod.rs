@@ -253,8 +253,6 @@ impl Guide {
                     circles.push((c.center, r));
                     primitives.push(Primitive {
                         obstacle: i,
-                        part: 0,
-                        edge: 0,
                         shape: Shape::Circle {
                             center: c.center,
                             radius_nm: r,

@@ -107,8 +107,6 @@ mod tests {
     fn annulus_distance_of_circles_and_edges() {
         let c = Primitive {
             obstacle: 0,
-            part: 0,
-            edge: 0,
             shape: Shape::Circle {
                 center: Vec2::new(5.0, 0.0),
                 radius_nm: 0.5,
@@ -117,8 +115,6 @@ mod tests {
         assert!((annulus_distance(&c, Vec2::ZERO, 1.0, 2.0) - 2.5).abs() < 1e-12);
         let inside = Primitive {
             obstacle: 0,
-            part: 0,
-            edge: 0,
             shape: Shape::Circle {
                 center: Vec2::ZERO,
                 radius_nm: 0.2,
@@ -127,8 +123,6 @@ mod tests {
         assert!((annulus_distance(&inside, Vec2::ZERO, 1.0, 2.0) - 0.8).abs() < 1e-12);
         let e = Primitive {
             obstacle: 0,
-            part: 0,
-            edge: 0,
             shape: Shape::Edge {
                 a: Vec2::new(-3.0, 1.5),
                 b: Vec2::new(3.0, 1.5),
