@@ -319,6 +319,40 @@ fn without_vessels_nothing_changes() {
     assert!(p.encounters.is_empty());
 }
 
+/// Generated encounters whose routes once came too near a vessel: a turn-limited ship
+/// stood on (or turned away) until a coast or a second ship left no course that kept the
+/// distance. With the look-ahead (planner/lookahead.rs) each keeps it at every moment.
+#[test]
+fn generated_encounters_that_once_broke_the_distance_keep_it() {
+    use seafield::generate::encounters::{EncounterCategory, generate_encounter};
+    for (category, seed) in [
+        ("three-ship+obstacles", 10167863288173346746),
+        ("being-overtaken+obstacles", 17660402877912192711),
+        ("crossing-stand-on+obstacles", 8198481669602448603),
+        ("two-ship", 929935526794227673),
+        ("two-ship+obstacles", 13108499432361523981),
+    ] {
+        let c = EncounterCategory::from_name(category).expect("a category");
+        let s = generate_encounter(c, seed).scenario;
+        let p = plan(&s).expect("valid scenario");
+        let what = format!("{category} #{seed}");
+        assert!(p.outcome.is_reached(), "{what}: {:?}", p.outcome);
+        assert!(
+            p.vessel_breaches.is_empty(),
+            "{what}: {:?}",
+            p.vessel_breaches
+        );
+        for v in &s.vessels {
+            let (d, t) = sampled_min(&p, v);
+            let required = s.planner.safety_distance_nm + v.radius_nm;
+            assert!(
+                d >= required - 1e-9,
+                "{what}: {d} Nm < {required} Nm at t = {t} s"
+            );
+        }
+    }
+}
+
 proptest! {
     #![proptest_config(Config {
         cases: 40,

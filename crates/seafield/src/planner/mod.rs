@@ -43,6 +43,7 @@
 //! Nm, knots, s, degrees true.
 
 mod checks;
+mod lookahead;
 mod maneuver;
 mod options;
 mod passage;
@@ -675,6 +676,10 @@ pub struct Steps<'p, 'a> {
     traffic: traffic::Traffic,
     /// Steps that could not keep the safety distance from a vessel.
     breaches: Vec<VesselBreach>,
+    /// The vessels the look-ahead weighs (a buffer, [`Steps::gather_threats`]).
+    threats: Vec<usize>,
+    /// Primitives near a point of a way out (a buffer).
+    way_prims: Vec<Primitive>,
 }
 
 impl<'p, 'a> Steps<'p, 'a> {
@@ -708,6 +713,8 @@ impl<'p, 'a> Steps<'p, 'a> {
             close_vessels: Vec::new(),
             traffic: traffic::Traffic::new(s.vessels.len()),
             breaches: Vec::new(),
+            threats: Vec::new(),
+            way_prims: Vec::new(),
         };
         steps.pending.push_back(steps.point());
         // A vessel that is not under way and keeps the whole goal disk within its
@@ -789,9 +796,12 @@ impl<'p, 'a> Steps<'p, 'a> {
         self.gather_close_vessels();
         // A scripted step was checked against the static obstacles when it was planned;
         // a vessel may stand in its way now: then the script is dropped.
+        // So is one that leaves no way out from the vessels about.
         if let Mode::Script { steps, .. } = &self.mode {
-            if let Some(&(_, to)) = steps.front() {
-                if self.vessels_clear(to, s.planner.time_step_s) < pl.safety_nm() + pl.slack_nm {
+            if let Some(&(course, to)) = steps.front() {
+                if self.vessels_clear(to, s.planner.time_step_s) < pl.safety_nm() + pl.slack_nm
+                    || !self.step_keeps_a_way_out(to, course)
+                {
                     self.mode = Mode::Field;
                 }
             }
@@ -895,6 +905,10 @@ impl<'p, 'a> Steps<'p, 'a> {
             _ => None,
         };
         let mut chosen = hinted.or_else(|| self.nearest_admissible(desired));
+        // With a vessel about: a step that leaves a way out (see lookahead.rs).
+        if !pl.vessels.is_empty() {
+            chosen = self.keep_a_way_out(desired, chosen);
+        }
         if chosen.is_none() && !self.close_vessels.is_empty() {
             // Safety from the vessels cannot be kept: the step that keeps the most, said.
             chosen = self.least_bad_step();

@@ -75,6 +75,21 @@ pub struct TrafficParams {
     /// its DCPA is, however far off its TCPA: a ship converging slowly from alongside
     /// would otherwise be acted on only when it is too late to turn away.
     pub close_quarters: f64,
+    /// The look-ahead's fan of ways out ([`super::lookahead`]): turns of 0, ±this, ±2×
+    /// this … up to 180°, degrees.
+    pub way_out_fan_deg: f64,
+    /// The look-ahead follows a turn step by step when it takes at most this many steps,
+    /// else in chords of the turning circle ([`TrafficParams::way_out_chord_deg`]).
+    pub way_out_max_turn_steps: usize,
+    /// The chords of a turn of more steps than that span at most this, degrees.
+    pub way_out_chord_deg: f64,
+    /// When the course asked for leaves no way out, this many courses across the turn
+    /// limit are tried for one that does.
+    pub way_out_scan: usize,
+    /// How far ahead the look-ahead weighs vessels and follows a way out, s: longer than
+    /// the rules' horizon, since a slow, turn-limited ship must keep room to turn before
+    /// an encounter is dangerous by the rules.
+    pub way_out_horizon_s: f64,
 }
 
 impl TrafficParams {
@@ -99,6 +114,11 @@ impl Default for TrafficParams {
             run_check_nm: 3.0,
             resolving_speed: 0.5,
             close_quarters: 3.0,
+            way_out_fan_deg: 15.0,
+            way_out_max_turn_steps: 64,
+            way_out_chord_deg: 15.0,
+            way_out_scan: 24,
+            way_out_horizon_s: 2400.0,
         }
     }
 }
