@@ -331,6 +331,7 @@ fn generated_encounters_that_once_broke_the_distance_keep_it() {
         ("crossing-stand-on+obstacles", 8198481669602448603),
         ("two-ship", 929935526794227673),
         ("two-ship+obstacles", 13108499432361523981),
+        ("crossing-stand-on+obstacles", 17068902101159481018),
     ] {
         let c = EncounterCategory::from_name(category).expect("a category");
         let s = generate_encounter(c, seed).scenario;

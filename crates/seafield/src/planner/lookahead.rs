@@ -102,11 +102,32 @@ impl Steps<'_, '_> {
         if self.threats.is_empty() {
             return true;
         }
+        let allowed = |turn: f64| turn.abs() >= fan.min_deg && (fan.port || turn >= 0.0);
+        // The way out found last first: one step on, it is most often still one (the same
+        // target course, turned towards on the same side).
+        if let Some((target, side)) = self.way_out_hint {
+            let starboard = (target - course_deg).rem_euclid(360.0);
+            let turn = if side > 0.0 {
+                starboard
+            } else {
+                starboard - 360.0
+            };
+            let turn = if turn.abs() >= 360.0 - 1e-9 {
+                0.0
+            } else {
+                turn
+            };
+            if allowed(turn) && self.way_out_clear(from, course_deg, t_s, turn) {
+                return true;
+            }
+        }
         let fan_deg = self.planner.options.traffic.way_out_fan_deg;
-        fan_turns(course_deg, fan_deg).any(|turn| {
-            let allowed = turn.abs() >= fan.min_deg && (fan.port || turn >= 0.0);
-            allowed && self.way_out_clear(from, course_deg, t_s, turn)
-        })
+        let found = fan_turns(course_deg, fan_deg)
+            .find(|&turn| allowed(turn) && self.way_out_clear(from, course_deg, t_s, turn));
+        if let Some(turn) = found {
+            self.way_out_hint = Some((normalize_course_deg(course_deg + turn), turn.signum()));
+        }
+        found.is_some()
     }
 
     /// Whether turning by `turn_deg` (signed, + starboard) at the largest rate from `from`
@@ -170,16 +191,19 @@ impl Steps<'_, '_> {
             };
             opening_s = opening_s.max(cpa(&own, &other).tcpa_s);
         }
-        let run_s = opening_s.clamp(0.0, tp.way_out_horizon_s);
+        // At least a step: the way out's first step (for a ship without a limit, the turn
+        // and all) is checked like the others.
+        let run_s = opening_s.clamp(dt, tp.way_out_horizon_s.max(dt));
         let q = p + course_to_unit(c) * distance_nm(speed, run_s);
-        if run_s > 0.0 && !self.run_clear(p, q, t, t + run_s, bound) {
+        if !self.run_clear(p, q, t, t + run_s, bound) {
             return false;
         }
         (p, t) = (q, t + run_s);
         // ... and on, in steps of a minute or more, to a state safe against the static
-        // obstacles with room to circle clear of every vessel (which only open from here),
-        // or, at the horizon, to one safe against the static obstacles.
-        let room = bound + 2.0 * pl.orbit_radius_nm;
+        // obstacles with room to circle (or turn round, without a limit: a step) clear of
+        // every vessel (which only open from here), or, at the horizon, to one safe
+        // against the static obstacles.
+        let room = bound + 2.0 * pl.orbit_radius_nm + pl.step_nm;
         let chunk_s = dt.max(60.0);
         loop {
             if self.static_state_safe_at(p, c) {
@@ -253,6 +277,7 @@ impl Steps<'_, '_> {
                 return chosen;
             }
         }
+
         let (lo, hi) = match pl.max_turn_deg {
             Some(t) => (-t, t),
             None => (-180.0, 180.0),

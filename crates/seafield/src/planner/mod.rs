@@ -680,6 +680,8 @@ pub struct Steps<'p, 'a> {
     threats: Vec<usize>,
     /// Primitives near a point of a way out (a buffer).
     way_prims: Vec<Primitive>,
+    /// The last way out found: its target course true and side (+1 starboard).
+    way_out_hint: Option<(f64, f64)>,
 }
 
 impl<'p, 'a> Steps<'p, 'a> {
@@ -715,6 +717,7 @@ impl<'p, 'a> Steps<'p, 'a> {
             breaches: Vec::new(),
             threats: Vec::new(),
             way_prims: Vec::new(),
+            way_out_hint: None,
         };
         steps.pending.push_back(steps.point());
         // A vessel that is not under way and keeps the whole goal disk within its
