@@ -195,6 +195,7 @@ mod tests {
             Breach::AlteredToPort {
                 t_s: 90.0,
                 rule: Rule::HeadOn,
+                starboard_open: true,
             },
             Breach::CrossedAhead { t_s: 900.0 },
             Breach::StandOnAlteredEarly {

@@ -152,6 +152,10 @@ pub enum Breach {
         /// or [`Rule::StandOn`] (17(c)). The breach alone must say it, so that
         /// [`Breach::describe`] can cite the rule without the encounter.
         rule: Rule,
+        /// Whether, when the alteration began, some alteration to starboard (of the sizes
+        /// the planner tries) would have kept every vessel at the safety distance, in open
+        /// water: when none would, keeping clear came first, and the report says so.
+        starboard_open: bool,
     },
     /// Rule 15: own ship crossed ahead of the ship she gave way to.
     CrossedAhead {
@@ -254,7 +258,20 @@ impl Breach {
             Breach::SmallAlteration { size_deg, min_deg } => format!(
                 "alteration of {size_deg:.1}° is not readily apparent (at least {min_deg:.1}°)"
             ),
-            Breach::AlteredToPort { t_s, .. } => format!("altered to port at t={t_s:.0} s"),
+            Breach::AlteredToPort {
+                t_s,
+                starboard_open,
+                ..
+            } => {
+                if starboard_open {
+                    format!("altered to port at t={t_s:.0} s")
+                } else {
+                    format!(
+                        "altered to port at t={t_s:.0} s (no alteration to starboard would have \
+                         kept every vessel at the safety distance; keeping clear came first)"
+                    )
+                }
+            }
             Breach::CrossedAhead { t_s } => {
                 format!("crossed ahead of the stand-on vessel at t={t_s:.0} s")
             }
@@ -508,7 +525,15 @@ impl<'a> Judge<'a> {
                     _ => None,
                 };
                 if let (Some(rule), Side::Port) = (rule, a.side) {
-                    breaches.push((a.t_s, Breach::AlteredToPort { t_s: a.t_s, rule }));
+                    let starboard_open = self.starboard_open(a.t_s);
+                    breaches.push((
+                        a.t_s,
+                        Breach::AlteredToPort {
+                            t_s: a.t_s,
+                            rule,
+                            starboard_open,
+                        },
+                    ));
                 }
             }
         }
@@ -548,6 +573,7 @@ impl<'a> Judge<'a> {
             let b = Breach::AlteredToPort {
                 t_s: a.t_s,
                 rule: Rule::StandOn,
+                starboard_open: self.starboard_open(a.t_s),
             };
             breaches.push((a.t_s, b));
         }
@@ -557,6 +583,44 @@ impl<'a> Judge<'a> {
     fn own_leaving(&self, i: usize) -> ShipState {
         let course_deg = self.points.get(i + 1).unwrap_or(&self.points[i]).course_deg;
         self.own_on(i, course_deg)
+    }
+
+    /// Whether own ship, at the point of the route at `t_s` on the course she arrived on,
+    /// had an alteration to starboard (from the readily apparent size to the planner's
+    /// largest, in its look-ahead's increments) that would have kept every vessel at the
+    /// safety distance within the horizon, in open water.
+    fn starboard_open(&self, t_s: f64) -> bool {
+        let Some(i) = self.points.iter().position(|p| p.t_s >= t_s) else {
+            return true;
+        };
+        let own = self.own_arriving(i);
+        let bare: Vec<(Mover, f64)> = self
+            .everyone_at(self.points[i].t_s)
+            .into_iter()
+            .zip(self.all)
+            .map(|((m, _), v)| (m, self.safety_nm + v.radius_nm))
+            .collect();
+        let (min, max, increment) = self.traffic.alterations_deg(self.cfg.min_alteration_deg);
+        let mut d = min;
+        while d <= max + 1e-9 {
+            let c = crate::units::normalize_course_deg(own.course_deg + d);
+            let clear = bare.iter().all(|(m, required)| {
+                super::manoeuvre::least_distance_nm(
+                    own.position,
+                    own.course_deg,
+                    c,
+                    &self.motion,
+                    m,
+                    self.cfg.horizon_s,
+                )
+                .is_none_or(|l| l >= *required)
+            });
+            if clear {
+                return true;
+            }
+            d += increment.max(1e-3);
+        }
+        false
     }
 
     /// Own ship at point `i`, heading the course she arrived on.
@@ -924,6 +988,40 @@ mod tests {
         r.remove(0)
     }
 
+    #[test]
+    fn a_port_turn_with_no_way_to_starboard_says_keeping_clear_came_first() {
+        // Crossing from starboard, 1.25 Nm on the beam, converging on 330° at own speed:
+        // every alteration to starboard of 30°-150° passes within the required 1.1 Nm
+        // (30°: onto its line, 0 Nm; 120°: 0.88 Nm; 150°: 1.08 Nm, by hand), so the
+        // turn away to port at once is what keeps clear.
+        let v = vessel(1.25, 0.0, 330.0, SPEED);
+        let r = one(&turned(0.0, 0.0, 315.0, 2400.0), v);
+        assert_eq!(r.encounter, Encounter::CrossingGiveWay);
+        let b = breaches(&r);
+        assert_eq!(
+            b,
+            vec![Breach::AlteredToPort {
+                t_s: 0.0,
+                rule: Rule::Crossing,
+                starboard_open: false,
+            }],
+            "{b:?}"
+        );
+        // The same vessel 3 Nm off: a turn to starboard would have kept clear.
+        let far = vessel(3.0, 0.5, 330.0, SPEED);
+        let b = breaches(&one(&turned(0.0, 0.0, 315.0, 2400.0), far));
+        assert!(
+            b.iter().any(|b| matches!(
+                b,
+                Breach::AlteredToPort {
+                    starboard_open: true,
+                    ..
+                }
+            )),
+            "{b:?}"
+        );
+    }
+
     fn breaches(r: &EncounterReport) -> Vec<Breach> {
         match &r.compliance {
             Compliance::Breached(b) => b.clone(),
@@ -1002,6 +1100,7 @@ mod tests {
         let want = Breach::AlteredToPort {
             t_s: 300.0,
             rule: Rule::HeadOn,
+            starboard_open: true,
         };
         assert_eq!(breaches(&r), vec![want]);
         assert_eq!(want.rule(), 14);
@@ -1135,7 +1234,8 @@ mod tests {
             b[0],
             Breach::AlteredToPort {
                 t_s: 210.0,
-                rule: Rule::Crossing
+                rule: Rule::Crossing,
+                starboard_open: true,
             }
         );
         match b[1] {
@@ -1213,7 +1313,8 @@ mod tests {
             breaches(&r),
             vec![Breach::AlteredToPort {
                 t_s: 990.0,
-                rule: Rule::StandOn
+                rule: Rule::StandOn,
+                starboard_open: true,
             }]
         );
         assert!(close(r.dcpa_nm, 1.35, 1e-9), "{}", r.dcpa_nm);
@@ -1330,9 +1431,20 @@ mod tests {
         let b = Breach::AlteredToPort {
             t_s: 420.0,
             rule: Rule::StandOn,
+            starboard_open: true,
         };
         assert_eq!(b.rule(), 17);
         assert_eq!(b.describe(), "rule 17(c): altered to port at t=420 s");
+        let boxed_in = Breach::AlteredToPort {
+            t_s: 420.0,
+            rule: Rule::StandOn,
+            starboard_open: false,
+        };
+        assert_eq!(
+            boxed_in.describe(),
+            "rule 17(c): altered to port at t=420 s (no alteration to starboard would have \
+             kept every vessel at the safety distance; keeping clear came first)"
+        );
     }
 
     /// Independent oracle for the closest approach: own ship interpolated between the
