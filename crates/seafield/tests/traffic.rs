@@ -354,6 +354,26 @@ fn generated_encounters_that_once_broke_the_distance_keep_it() {
     }
 }
 
+/// Overtaking at close quarters: the encounter was judged past and clear within the rules'
+/// horizon while its danger was read without one, so own ship resumed, was in danger
+/// again, altered again — 14° back and forth for ten steps, an alteration the judge (rightly)
+/// found not readily apparent. Both are read over the same horizon now.
+#[test]
+fn an_overtaking_ship_alters_once_and_does_not_swing_back_and_forth() {
+    use seafield::generate::encounters::{EncounterCategory, generate_encounter};
+    let c = EncounterCategory::from_name("overtaking").expect("a category");
+    let s = generate_encounter(c, 3141633120705534392).scenario;
+    let p = planned(&s);
+    assert_eq!(seafield::metrics::chattering_steps(&p.points), 0);
+    assert!(
+        p.encounters[0].compliance.complied(),
+        "{:?}",
+        p.encounters[0]
+    );
+    let a = p.encounters[0].first_alteration.expect("an alteration");
+    assert!(a.size_deg >= 30.0 - 0.5, "{a:?}");
+}
+
 proptest! {
     #![proptest_config(Config {
         cases: 40,

@@ -328,9 +328,13 @@ impl Steps<'_, '_> {
                     let crossing = track.encounter == Encounter::CrossingGiveWay;
                     let turn = crate::units::turn_deg(self.course_deg, intended_deg);
                     let n = (turn.abs() / 15.0).ceil().max(1.0) as usize;
+                    // Within the horizon the danger is read with (none at close
+                    // quarters): a course that passes clear only within a shorter one
+                    // would be dangerous again at the next step.
+                    let horizon = if near { f64::INFINITY } else { cfg.horizon_s };
                     let clear_on = |c: f64| {
                         let own = Mover::from_course(here, c, speed);
-                        let least = closest_in_interval(&own, &movers[k], 0.0, cfg.horizon_s);
+                        let least = closest_in_interval(&own, &movers[k], 0.0, horizon);
                         cpa(&own, &movers[k]).tcpa_s <= 0.0
                             || (least.distance_nm >= clear
                                 && !(crossing
