@@ -359,7 +359,7 @@ fn generated_encounters_that_once_broke_the_distance_keep_it() {
 /// again, altered again — 14° back and forth for ten steps, an alteration the judge (rightly)
 /// found not readily apparent. Both are read over the same horizon now.
 #[test]
-fn an_overtaking_ship_alters_once_and_does_not_swing_back_and_forth() {
+fn overtaking_ships_are_altered_for_once_not_back_and_forth() {
     use seafield::generate::encounters::{EncounterCategory, generate_encounter};
     let c = EncounterCategory::from_name("overtaking").expect("a category");
     let s = generate_encounter(c, 3141633120705534392).scenario;
@@ -372,6 +372,14 @@ fn an_overtaking_ship_alters_once_and_does_not_swing_back_and_forth() {
     );
     let a = p.encounters[0].first_alteration.expect("an alteration");
     assert!(a.size_deg >= 30.0 - 0.5, "{a:?}");
+    // Three ships: the overtaken one 3.35 Nm off, on the edge of close quarters (3 × the
+    // required 1.12 Nm), where the danger is read without a horizon. The encounter was
+    // ended just outside it and began again just inside: 40 chattering steps. Ending it is
+    // now read without a horizon out to the clear margin beyond close quarters.
+    let c = EncounterCategory::from_name("three-ship").expect("a category");
+    let s = generate_encounter(c, 3551688655473597086).scenario;
+    let p = planned(&s);
+    assert!(seafield::metrics::chattering_steps(&p.points) <= 1);
 }
 
 proptest! {

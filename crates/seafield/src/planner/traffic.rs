@@ -329,9 +329,16 @@ impl Steps<'_, '_> {
                     let turn = crate::units::turn_deg(self.course_deg, intended_deg);
                     let n = (turn.abs() / 15.0).ceil().max(1.0) as usize;
                     // Within the horizon the danger is read with (none at close
-                    // quarters): a course that passes clear only within a shorter one
-                    // would be dangerous again at the next step.
-                    let horizon = if near { f64::INFINITY } else { cfg.horizon_s };
+                    // quarters, here out to the clear margin beyond them): a course that
+                    // passes clear only within a shorter one would be dangerous again at
+                    // the next step, or the one after, once the ships are that near.
+                    let quarters = required * tp.close_quarters * (1.0 + tp.clear_margin);
+                    let near_clear = (other.position - here).norm() < quarters;
+                    let horizon = if near_clear {
+                        f64::INFINITY
+                    } else {
+                        cfg.horizon_s
+                    };
                     let clear_on = |c: f64| {
                         let own = Mover::from_course(here, c, speed);
                         let least = closest_in_interval(&own, &movers[k], 0.0, horizon);
