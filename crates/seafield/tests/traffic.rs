@@ -354,6 +354,29 @@ fn generated_encounters_that_once_broke_the_distance_keep_it() {
     }
 }
 
+/// A stand-on ship crossing a slow ship that comes from ahead on the port bow: she held on
+/// until only a turn to port was left (rule 17(c) forbids it), since her last-chance test
+/// counted alterations to either side. It counts those to starboard now, and a way out
+/// among them (the look-ahead), so she acts while one to starboard still keeps clear.
+#[test]
+fn a_stand_on_ship_acts_while_starboard_is_still_open() {
+    use seafield::generate::encounters::{EncounterCategory, generate_encounter};
+    let c = EncounterCategory::from_name("crossing-stand-on").expect("a category");
+    let s = generate_encounter(c, 18442798882172038530).scenario;
+    let p = planned(&s);
+    assert!(
+        p.encounters[0].compliance.complied(),
+        "{:?}",
+        p.encounters[0]
+    );
+    let a = p.encounters[0].first_alteration.expect("an alteration");
+    assert_eq!(
+        a.side,
+        seafield::traffic::compliance::Side::Starboard,
+        "{a:?}"
+    );
+}
+
 /// Overtaking at close quarters: the encounter was judged past and clear within the rules'
 /// horizon while its danger was read without one, so own ship resumed, was in danger
 /// again, altered again — 14° back and forth for ten steps, an alteration the judge (rightly)

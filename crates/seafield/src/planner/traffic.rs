@@ -42,10 +42,11 @@
 //! Nm, knots, seconds, degrees true.
 
 use super::Steps;
+use super::lookahead::Fan;
 use crate::geometry::Vec2;
 use crate::traffic::colregs::{self, Encounter, Role, ShipState};
 use crate::traffic::cpa::{Mover, closest_in_interval, cpa};
-use crate::traffic::manoeuvre;
+use crate::traffic::manoeuvre::{self, Sides};
 use crate::units::{course_to_unit, normalize_course_deg};
 
 /// Tuning of the traffic steering. The rules' own thresholds are in
@@ -94,13 +95,14 @@ pub struct TrafficParams {
 
 impl TrafficParams {
     /// The alterations tried by the stand-on look-ahead: from `min_alteration_deg` to
-    /// [`TrafficParams::max_alteration_deg`], every two increments.
-    pub fn alterations_deg(&self, min_alteration_deg: f64) -> (f64, f64, f64) {
-        (
-            min_alteration_deg,
-            self.max_alteration_deg,
-            2.0 * self.alteration_increment_deg,
-        )
+    /// [`TrafficParams::max_alteration_deg`], every two increments, to `sides`.
+    pub fn alterations(&self, min_alteration_deg: f64, sides: Sides) -> manoeuvre::Alterations {
+        manoeuvre::Alterations {
+            min_deg: min_alteration_deg,
+            max_deg: self.max_alteration_deg,
+            increment_deg: 2.0 * self.alteration_increment_deg,
+            sides,
+        }
     }
 }
 
@@ -188,18 +190,13 @@ impl Traffic {
     }
 }
 
-/// Which sides an acting encounter allows for the alteration.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-enum Sides {
-    Starboard,
-    Either,
-}
-
-fn sides_of(track: &Track) -> Sides {
-    match (track.encounter, track.phase) {
-        (Encounter::HeadOn | Encounter::CrossingGiveWay, _) => Sides::Starboard,
-        // Rule 17(c): not to port for a vessel on own port side.
-        (Encounter::CrossingStandOn, Phase::StandOnActing) => Sides::Starboard,
+/// The sides an encounter allows for the alteration once own ship acts.
+fn sides_of(encounter: Encounter) -> Sides {
+    match encounter {
+        // Rules 14(a), 15, and 17(c): not to port for a vessel on own port side.
+        Encounter::HeadOn | Encounter::CrossingGiveWay | Encounter::CrossingStandOn => {
+            Sides::Starboard
+        }
         _ => Sides::Either,
     }
 }
@@ -291,7 +288,7 @@ impl Steps<'_, '_> {
             let last_chance = matches!(self.traffic.tracks[k].phase, Phase::StandOn { .. })
                 && a_now.dangerous
                 && !a_now.stand_on_may_act
-                && self.last_chance(&movers);
+                && self.last_chance(&movers, sides_of(self.traffic.tracks[k].encounter));
             let track = &mut self.traffic.tracks[k];
             match track.phase {
                 Phase::Idle => {
@@ -430,10 +427,12 @@ impl Steps<'_, '_> {
     }
 
     /// Whether a stand-on ship that holds her course one more step would then have no
-    /// alteration (of the sizes [`Steps::choose_alteration`] tries, either side) keeping
-    /// every vessel at the clear distance: then she must act now, whatever the trigger
-    /// ([`manoeuvre::can_wait_a_step`]).
-    fn last_chance(&self, movers: &[Mover]) -> bool {
+    /// alteration (of the sizes [`Steps::choose_alteration`] tries, to the `sides` she may
+    /// take) keeping every vessel at the clear distance in open water
+    /// ([`manoeuvre::can_wait_a_step`], the judge's reading), or no way out among the
+    /// alterations to those sides of at least the readily apparent size, coast and all
+    /// ([`super::lookahead`]): then she must act now, whatever the trigger (rule 17(b)).
+    fn last_chance(&mut self, movers: &[Mover], sides: Sides) -> bool {
         let pl = self.planner;
         let tp = pl.options.traffic;
         let s = pl.scenario;
@@ -443,15 +442,25 @@ impl Steps<'_, '_> {
             .zip(movers)
             .map(|(v, m)| (*m, (pl.safety_nm() + v.radius_nm) * (1.0 + tp.clear_margin)))
             .collect();
-        !manoeuvre::can_wait_a_step(
+        if !manoeuvre::can_wait_a_step(
             self.position,
             self.course_deg,
             &pl.motion(),
             &others,
             s.colregs.horizon_s,
-            tp.alterations_deg(s.colregs.min_alteration_deg),
+            tp.alterations(s.colregs.min_alteration_deg, sides),
             |c| self.run_is_clear(c),
-        )
+        ) {
+            return true;
+        }
+        let ahead = self.position + course_to_unit(self.course_deg) * pl.step_nm;
+        let t1 = self.t_s + s.planner.time_step_s;
+        let fan = Fan {
+            min_deg: s.colregs.min_alteration_deg,
+            port: sides == Sides::Either,
+        };
+        self.gather_threats(self.position, self.t_s)
+            && !self.has_way_out(ahead, self.course_deg, t1, fan)
     }
 
     /// Whether holding `course_deg` keeps every vessel clear, passes astern of the
@@ -517,7 +526,7 @@ impl Steps<'_, '_> {
         let cfg = &pl.scenario.colregs;
         let starboard_only = acting
             .iter()
-            .any(|&k| sides_of(&self.traffic.tracks[k]) == Sides::Starboard);
+            .any(|&k| sides_of(self.traffic.tracks[k].encounter) == Sides::Starboard);
         // The sides the rules allow first; then, safety before the rules, the other one,
         // but only when the allowed sides cannot even keep the bare required distance (the
         // report then says which rule was not kept).

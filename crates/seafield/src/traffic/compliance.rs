@@ -553,7 +553,11 @@ impl<'a> Judge<'a> {
         alterations: &[Alteration],
         breaches: &mut Vec<(f64, Breach)>,
     ) {
-        let trigger_s = self.stand_on_trigger_s(i);
+        let sides = match encounter {
+            Encounter::CrossingStandOn => super::manoeuvre::Sides::Starboard,
+            _ => super::manoeuvre::Sides::Either,
+        };
+        let trigger_s = self.stand_on_trigger_s(i, sides);
         let end_s = self.encounter_end_s(i);
         let least = self.cfg.min_alteration_deg / 3.0;
         let mut significant = alterations.iter().filter(|a| a.size_deg > least);
@@ -600,7 +604,15 @@ impl<'a> Judge<'a> {
             .zip(self.all)
             .map(|((m, _), v)| (m, self.safety_nm + v.radius_nm))
             .collect();
-        let (min, max, increment) = self.traffic.alterations_deg(self.cfg.min_alteration_deg);
+        let super::manoeuvre::Alterations {
+            min_deg: min,
+            max_deg: max,
+            increment_deg: increment,
+            ..
+        } = self.traffic.alterations(
+            self.cfg.min_alteration_deg,
+            super::manoeuvre::Sides::Starboard,
+        );
         let mut d = min;
         while d <= max + 1e-9 {
             let c = crate::units::normalize_course_deg(own.course_deg + d);
@@ -766,10 +778,11 @@ impl<'a> Judge<'a> {
     /// Rule 17(a)(ii)'s trigger: the first point from the onset `i` where, on the course she
     /// arrived on, TCPA ≤ the rule 17 time or range ≤ the rule 17 range (opening ships,
     /// TCPA ≤ 0, included: the encounter is over), or where holding course one more step
-    /// would leave her no alteration that keeps the other at the planner's clear distance
-    /// ([`super::manoeuvre::can_wait_a_step`]: it is then apparent that she must act);
-    /// infinite when there is none.
-    fn stand_on_trigger_s(&self, i: usize) -> f64 {
+    /// would leave her no alteration to the `sides` she may then take (starboard only for
+    /// a crossing ship on the port side, rule 17(c)) that keeps the other at the planner's
+    /// clear distance ([`super::manoeuvre::can_wait_a_step`]: it is then apparent that she
+    /// must act); infinite when there is none.
+    fn stand_on_trigger_s(&self, i: usize, sides: super::manoeuvre::Sides) -> f64 {
         let tp = self.traffic;
         (i..self.points.len())
             .find(|&j| {
@@ -785,7 +798,7 @@ impl<'a> Judge<'a> {
                         &self.motion,
                         &self.everyone_at(p.t_s),
                         self.cfg.horizon_s,
-                        tp.alterations_deg(self.cfg.min_alteration_deg),
+                        tp.alterations(self.cfg.min_alteration_deg, sides),
                         // The judge reads the rules in open water: the coast that may
                         // make the planner act sooner is not weighed here.
                         |_| true,
@@ -1272,7 +1285,10 @@ mod tests {
         let s = scenario(vec![crossing_from_port()]);
         let points = turned(0.0, 990.0, 90.0, 2400.0);
         let j = Judge::new(&points, &s, &s.vessels[0], TrafficParams::default());
-        assert_eq!(j.stand_on_trigger_s(10), 990.0);
+        assert_eq!(
+            j.stand_on_trigger_s(10, super::super::manoeuvre::Sides::Starboard),
+            990.0
+        );
     }
 
     #[test]

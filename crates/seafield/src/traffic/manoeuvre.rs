@@ -10,6 +10,39 @@ use super::cpa::{Mover, closest_in_interval, closest_on_step, cpa};
 use crate::geometry::Vec2;
 use crate::units::{course_to_unit, normalize_course_deg, turn_deg};
 
+/// Which sides an alteration may be made to.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Sides {
+    /// To starboard only (rules 14(a) and 15; 17(c) for a crossing ship on the port side).
+    Starboard,
+    /// To either side.
+    Either,
+}
+
+impl Sides {
+    /// The signs of the turns allowed, starboard (+1) first.
+    pub fn signs(self) -> &'static [f64] {
+        match self {
+            Sides::Starboard => &[1.0],
+            Sides::Either => &[1.0, -1.0],
+        }
+    }
+}
+
+/// The alterations a look-ahead tries: from `min_deg` to `max_deg` in steps of
+/// `increment_deg`, to the `sides` allowed.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Alterations {
+    /// The smallest, degrees.
+    pub min_deg: f64,
+    /// The largest, degrees.
+    pub max_deg: f64,
+    /// The step between two tried, degrees.
+    pub increment_deg: f64,
+    /// The sides.
+    pub sides: Sides,
+}
+
 /// How own ship moves: her speed, her time step and her largest turn in one step.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Motion {
@@ -70,8 +103,8 @@ pub fn least_distance_nm(
 }
 
 /// Whether own ship, holding `course_deg` from `from` for one more step, would then still
-/// have an alteration (of `min_alteration_deg` to `max_alteration_deg` either side, in
-/// steps of `increment_deg`) that keeps every one of `others` at its clear distance
+/// have an alteration (of the `alterations`) that keeps every one of `others` at its clear
+/// distance
 /// (`(mover, clear_nm)`) within the horizon. False means she must act now: a stand-on
 /// ship may act alone once it is apparent that the other will not (rule 17(a)(ii)), and
 /// this is the latest moment it can still help — with several ships, all of them at once.
@@ -82,10 +115,15 @@ pub fn can_wait_a_step(
     motion: &Motion,
     others: &[(Mover, f64)],
     horizon_s: f64,
-    alterations_deg: (f64, f64, f64),
+    alterations: Alterations,
     course_ok: impl Fn(f64) -> bool,
 ) -> bool {
-    let (min, max, increment) = alterations_deg;
+    let Alterations {
+        min_deg: min,
+        max_deg: max,
+        increment_deg: increment,
+        sides,
+    } = alterations;
     let ahead = from + course_to_unit(course_deg) * motion.step_nm();
     let later = |m: &Mover| Mover {
         position: m.at(motion.step_s),
@@ -93,7 +131,7 @@ pub fn can_wait_a_step(
     };
     let mut d = min;
     while d <= max + 1e-9 {
-        for sign in [1.0, -1.0] {
+        for &sign in sides.signs() {
             let c = normalize_course_deg(course_deg + sign * d);
             if !course_ok(c) {
                 continue;
@@ -114,6 +152,13 @@ pub fn can_wait_a_step(
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    const WIDE: Alterations = Alterations {
+        min_deg: 30.0,
+        max_deg: 150.0,
+        increment_deg: 10.0,
+        sides: Sides::Either,
+    };
 
     const FAST: Motion = Motion {
         speed_kn: 10.0,
@@ -157,7 +202,7 @@ mod tests {
             &FAST,
             &[(far, 1.3)],
             1200.0,
-            (30.0, 150.0, 10.0),
+            WIDE,
             |_| true
         ));
         // Overtaking fast from 0.9 Nm on the same track: nothing gets 1.3 Nm now.
@@ -168,33 +213,16 @@ mod tests {
             &FAST,
             &[(close, 1.3)],
             1200.0,
-            (30.0, 150.0, 10.0),
+            WIDE,
             |_| true
         ));
         // Either alone leaves a way out; both at once, from either side, do not.
         let port = Mover::from_course(Vec2::new(-1.6, -1.0), 30.0, 20.0);
         let starboard = Mover::from_course(Vec2::new(1.6, -1.0), 330.0, 20.0);
         let both = [(port, 1.3), (starboard, 1.3)];
-        let alone = |m: Mover| {
-            can_wait_a_step(
-                Vec2::ZERO,
-                0.0,
-                &FAST,
-                &[(m, 1.3)],
-                1200.0,
-                (30.0, 150.0, 10.0),
-                |_| true,
-            )
-        };
-        let jointly = can_wait_a_step(
-            Vec2::ZERO,
-            0.0,
-            &FAST,
-            &both,
-            1200.0,
-            (30.0, 150.0, 10.0),
-            |_| true,
-        );
+        let alone =
+            |m: Mover| can_wait_a_step(Vec2::ZERO, 0.0, &FAST, &[(m, 1.3)], 1200.0, WIDE, |_| true);
+        let jointly = can_wait_a_step(Vec2::ZERO, 0.0, &FAST, &both, 1200.0, WIDE, |_| true);
         // And a coast that leaves no course open leaves no waiting either.
         let far = Mover::from_course(Vec2::new(0.0, -8.0), 0.0, 16.0);
         assert!(!can_wait_a_step(
@@ -203,7 +231,7 @@ mod tests {
             &FAST,
             &[(far, 1.3)],
             1200.0,
-            (30.0, 150.0, 10.0),
+            WIDE,
             |_| false
         ));
         assert!(alone(port) && alone(starboard) && !jointly);
