@@ -4,7 +4,7 @@
 //! The track is the trajectory, timed from `--start-time` (default: `--at` when given,
 //! else 1970-01-01T00:00:00Z, so that the same scenario always gives the same files). The
 //! legs are [`seafield::legs::simplify`]'s waypoints: every leg, as the rhumb line it is
-//! sailed on, keeps the planned safety distance plus [`DEFAULT_SLACK_NM`] from every
+//! sailed on, keeps the planned safety distance plus [`seafield::legs::DEFAULT_SLACK_NM`] from every
 //! obstacle, or is a step of the trajectory. Legs are checked against obstacles only:
 //! timing against vessels is in the track.
 //!
@@ -14,12 +14,10 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::{Result, anyhow, bail};
-use seafield::index::ObstacleIndex;
-use seafield::legs::{self, DEFAULT_SLACK_NM, LegGeometry, LegsOptions};
 use seafield::metrics::RouteMetrics;
-use seafield::{FramedScenario, Plan, Scenario, Vec2};
+use seafield::{FramedScenario, Plan, Scenario};
 use seafield_io::ScenarioFile;
-use seafield_io::export::{ExportRoute, write_geojson, write_gpx, write_rtz};
+use seafield_io::export::{ExportRoute, route_legs, write_geojson, write_gpx, write_rtz};
 use seafield_io::write_atomic;
 
 use crate::shown;
@@ -106,14 +104,7 @@ impl Exports {
         plan: &Plan,
         metrics: &RouteMetrics,
     ) -> Result<String> {
-        let index = ObstacleIndex::new(&scenario.obstacles);
-        let points: Vec<Vec2> = plan.points.iter().map(|p| p.position).collect();
-        let options = LegsOptions {
-            required_nm: scenario.planner.safety_distance_nm,
-            slack_nm: DEFAULT_SLACK_NM,
-            geometry: LegGeometry::Loxodrome(framed.frame),
-        };
-        let found = legs::simplify(&points, &index, &options);
+        let found = route_legs(scenario, framed.frame, &plan.points);
         let stem = |p: &Path| {
             p.file_stem()
                 .map(|s| s.to_string_lossy().into_owned())

@@ -17,11 +17,11 @@ use std::process::ExitCode;
 
 use anyhow::{Result, anyhow, bail};
 use clap::{Args, Parser, Subcommand};
-use seafield::metrics::{self, RouteMetrics};
+use seafield::metrics::RouteMetrics;
 use seafield::{FramedScenario, Plan, Scenario};
 use seafield_io::{
-    Report, ReportEncounter, check_writable, read_scenario_file, write_atomic, write_report,
-    write_scenario_route_csv,
+    Planned, ReportEncounter, check_writable, plan_report, read_scenario_file, write_atomic,
+    write_report, write_scenario_route_csv,
 };
 
 use crate::plot::PlotFormat;
@@ -475,15 +475,11 @@ fn plan_command(args: &PlanArgs) -> Result<u8> {
     let chart_set = read.charts;
     let (scenario, framed) = (read.scenario, read.framed);
 
-    let planner = seafield::Planner::new(&scenario).map_err(|e| anyhow!("{file}: {e}"))?;
-    let mut plan = planner.plan();
-    // The shortest safe path is the report's reference length.
-    planner.fill_guide(&mut plan);
-    let metrics = metrics::evaluate_with(&plan.points, planner.index());
-    let mut report = Report::new(&scenario, &plan, &metrics);
-    if let Some(f) = &framed {
-        report = report.in_frame(f);
-    }
+    let Planned {
+        plan,
+        metrics,
+        report,
+    } = plan_report(&scenario, framed.as_ref()).map_err(|e| anyhow!("{file}: {e}"))?;
     write_atomic(&args.output, |w| write_report(w, &report))?;
     if let Some(p) = &args.csv {
         let frame = framed.as_ref().map(|f| &f.frame);

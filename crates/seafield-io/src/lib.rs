@@ -100,6 +100,7 @@ mod csv;
 mod error;
 pub mod export;
 mod output;
+mod planning;
 mod report;
 mod scenario;
 mod scenario_writer;
@@ -113,6 +114,7 @@ pub use csv::{
 };
 pub use error::{ScenarioError, ScenarioErrorKind};
 pub use output::{OutputError, check_writable, write_atomic, write_file_atomic};
+pub use planning::{Planned, plan_report};
 pub use report::{
     EscapePoint, GeoPoint, PROJECTION, Report, ReportFrame, ReportPoint, read_report,
     report_to_json, write_report,

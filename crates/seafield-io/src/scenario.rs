@@ -294,6 +294,22 @@ impl ScenarioFile {
     /// start or goal inside a chart's land, or too close to it (the message names the
     /// chart and the feature), or inside a hole of a chart's polygon (holes are filled).
     pub fn with_charts(self, files: &[String]) -> Result<ScenarioFile, ScenarioError> {
+        self.with_charts_from(files, |file, frame, region, opts| {
+            read_chart(Path::new(file), frame, region, opts)
+        })
+    }
+
+    /// As [`ScenarioFile::with_charts`], each chart of `files` made by `load` from its
+    /// name, the frame, the region and the options instead of read from a file: a server
+    /// that holds its charts' text in memory passes [`crate::chart::parse_chart`].
+    ///
+    /// # Errors
+    /// As [`ScenarioFile::with_charts`], with `load`'s errors for reading a chart.
+    pub fn with_charts_from(
+        self,
+        files: &[String],
+        mut load: impl FnMut(&str, &Frame, &ChartRegion, &ChartOptions) -> Result<Chart, ChartError>,
+    ) -> Result<ScenarioFile, ScenarioError> {
         if files.is_empty() {
             return Ok(self);
         }
@@ -327,7 +343,7 @@ impl ScenarioFile {
             })));
         }
         for file in files {
-            let chart = read_chart(Path::new(file), &framed.frame, &region, &charts.options)
+            let chart = load(file, &framed.frame, &region, &charts.options)
                 .map_err(|e| ScenarioError::new(Kind::Chart(e)))?;
             let first_obstacle = earth.obstacles.len();
             earth.obstacles.extend(chart.obstacles.iter().cloned());

@@ -22,7 +22,9 @@ mod rtz;
 use std::fmt;
 use std::path::{Path, PathBuf};
 
-use seafield::{Frame, TrajectoryPoint, Vec2};
+use seafield::index::ObstacleIndex;
+use seafield::legs::{self, DEFAULT_SLACK_NM, LegGeometry, Legs, LegsOptions};
+use seafield::{Frame, Scenario, TrajectoryPoint, Vec2};
 
 pub use geojson_format::write_geojson;
 pub use gpx_format::write_gpx;
@@ -74,6 +76,20 @@ impl ExportRoute<'_> {
     fn legs_length_nm(&self) -> f64 {
         self.waypoints.windows(2).map(|w| w[0].distance(w[1])).sum()
     }
+}
+
+/// The legs of a route planned for `scenario` (the planned one, in `frame`):
+/// [`legs::simplify`] of the track's positions, rhumb lines of `frame` that keep the
+/// scenario's safety distance plus [`DEFAULT_SLACK_NM`] from its obstacles.
+pub fn route_legs(scenario: &Scenario, frame: Frame, track: &[TrajectoryPoint]) -> Legs {
+    let index = ObstacleIndex::new(&scenario.obstacles);
+    let points: Vec<Vec2> = track.iter().map(|p| p.position).collect();
+    let options = LegsOptions {
+        required_nm: scenario.planner.safety_distance_nm,
+        slack_nm: DEFAULT_SLACK_NM,
+        geometry: LegGeometry::Loxodrome(frame),
+    };
+    legs::simplify(&points, &index, &options)
 }
 
 /// A route that cannot be written.
