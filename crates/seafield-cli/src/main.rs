@@ -10,6 +10,7 @@ mod check;
 mod export;
 mod generate;
 mod plot;
+mod serve;
 
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
@@ -63,6 +64,7 @@ Examples:
   seafield generate --random 100 --seed 1 --out scenarios
   seafield bench scenarios --json bench.json
   seafield bench --random 2000 --seed 1
+  seafield serve examples/imazu/case-12.toml
 
 Run 'seafield plan --help' for the scenario file format.";
 
@@ -212,6 +214,9 @@ enum Command {
     /// Check that every leg of a route (GPX, RTZ, GeoJSON, CSV) keeps a scenario's safety distance
     #[command(long_about = check::CHECK_LONG_ABOUT, after_help = check::CHECK_AFTER_HELP)]
     Check(check::CheckArgs),
+    /// Plan in the browser: a local web server with an interactive page and a JSON API
+    #[command(long_about = serve::SERVE_LONG_ABOUT)]
+    Serve(serve::ServeArgs),
 }
 
 #[derive(Args, Debug)]
@@ -277,6 +282,7 @@ fn main() -> ExitCode {
         Command::Generate(args) => generate::generate_command(&args),
         Command::Bench(args) => bench::bench_command(&args),
         Command::Check(args) => check::check_command(&args),
+        Command::Serve(args) => serve::serve_command(&args),
     };
     match result {
         Ok(code) => ExitCode::from(code),
