@@ -167,6 +167,14 @@ impl AppState {
     }
 }
 
+/// 200 with `value` as JSON, or the error's answer.
+fn json_answer<T: serde::Serialize>(value: Result<T, ServeError>) -> Response {
+    match value {
+        Ok(v) => Json(v).into_response(),
+        Err(e) => e.into_response(),
+    }
+}
+
 fn panic_message(e: tokio::task::JoinError) -> String {
     if !e.is_panic() {
         return e.to_string();
@@ -203,10 +211,7 @@ async fn opening(State(state): State<AppState>) -> Json<Value> {
 
 /// `POST /api/plan`: the report.
 async fn plan(State(state): State<AppState>, body: Bytes) -> Response {
-    match state.planned(body).await {
-        Ok((_, planned)) => Json(planned.report).into_response(),
-        Err(e) => e.into_response(),
-    }
+    json_answer(state.planned(body).await.map(|(_, planned)| planned.report))
 }
 
 /// `POST /api/chart`: the served charts' hazards for a scenario (they depend on its start
@@ -216,10 +221,7 @@ async fn chart(State(state): State<AppState>, body: Bytes) -> Response {
     let answer = state
         .run(move || Ok(chart_answer(&s.request_scenario(&body)?)))
         .await;
-    match answer {
-        Ok(v) => Json(v).into_response(),
-        Err(e) => e.into_response(),
-    }
+    json_answer(answer)
 }
 
 #[derive(Deserialize)]
@@ -251,10 +253,7 @@ async fn field_grid(State(state): State<AppState>, body: Bytes) -> Response {
             field::sample(&file.scenario, min, max, cells)
         })
         .await;
-    match answer {
-        Ok(v) => Json(v).into_response(),
-        Err(e) => e.into_response(),
-    }
+    json_answer(answer)
 }
 
 #[derive(Deserialize)]
@@ -313,10 +312,7 @@ async fn project(State(state): State<AppState>, body: Bytes) -> Response {
             .collect();
         Ok(json!({"to_local": local, "to_geo": geo}))
     })();
-    match answer {
-        Ok(v) => Json(v).into_response(),
-        Err(e) => e.into_response(),
-    }
+    json_answer(answer)
 }
 
 /// `POST /api/export/{toml,gpx,rtz,geojson}`: the scenario as TOML, or the planned route.

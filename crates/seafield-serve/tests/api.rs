@@ -63,6 +63,14 @@ fn cli_report(path: &str) -> Value {
     serde_json::from_str(&seafield_io::report_to_json(&planned.report)).unwrap()
 }
 
+/// Posts `doc` to `/api/plan` and checks that it is refused with `message` about `field`.
+async fn refused(state: &AppState, doc: &Value, field: &str, message: &str) {
+    let (status, e) = post(state, "/api/plan", doc).await;
+    assert_eq!(status, StatusCode::BAD_REQUEST, "{e}");
+    assert_eq!(e["error"], message);
+    assert_eq!(e["field"], field);
+}
+
 fn keys(v: &Value) -> Vec<String> {
     v.as_object().unwrap().keys().cloned().collect()
 }
@@ -134,18 +142,21 @@ async fn an_invalid_scenario_answers_400_with_the_cli_message_and_the_field() {
     let state = state_for("paper/situation-1.toml", ServeOptions::default());
     let mut doc = state.scenario().clone();
     doc["ship"]["speed"] = json!(-1);
-    let (status, e) = post(&state, "/api/plan", &doc).await;
-    assert_eq!(status, StatusCode::BAD_REQUEST);
-    assert_eq!(e["error"], "ship.speed = -1: must be greater than 0");
-    assert_eq!(e["field"], "ship.speed");
+    refused(
+        &state,
+        &doc,
+        "ship.speed",
+        "ship.speed = -1: must be greater than 0",
+    )
+    .await;
 
     let mut doc = state.scenario().clone();
     doc["planner"]["time_stp"] = json!(30);
+    let message = "planner.time_stp: unknown key (did you mean 'time_step'?)";
     let (status, e) = post(&state, "/api/plan", &doc).await;
-    assert_eq!(status, StatusCode::BAD_REQUEST);
     assert_eq!(
-        e["error"],
-        "planner.time_stp: unknown key (did you mean 'time_step'?)"
+        (status, e["error"].as_str()),
+        (StatusCode::BAD_REQUEST, Some(message))
     );
 
     let (status, bytes) = send(&state, "POST", "/api/plan", b"{\"ship\": ".to_vec()).await;
@@ -195,29 +206,19 @@ async fn limits_bodies_steps_obstacles_and_vessels() {
 
     let mut doc = state.scenario().clone();
     doc["planner"]["max_steps"] = json!(20_001);
-    let (status, e) = post(&state, "/api/plan", &doc).await;
-    assert_eq!(status, StatusCode::BAD_REQUEST);
-    assert_eq!(
-        e["error"],
-        "planner.max_steps = 20001: more than the server's limit of 20000"
-    );
-    assert_eq!(e["field"], "planner.max_steps");
+    let message = "planner.max_steps = 20001: more than the server's limit of 20000";
+    refused(&state, &doc, "planner.max_steps", message).await;
 
     let mut doc = state.scenario().clone();
     let circle = json!({"kind": "circle", "center": [5.0, 5.0], "radius": 0.1});
     doc["obstacles"] = json!([circle, circle, circle, circle]);
-    let (status, e) = post(&state, "/api/plan", &doc).await;
-    assert_eq!(status, StatusCode::BAD_REQUEST);
-    assert_eq!(
-        e["error"],
-        "obstacles: 4 obstacles, more than the server's limit of 3"
-    );
+    let message = "obstacles: 4 obstacles, more than the server's limit of 3";
+    refused(&state, &doc, "obstacles", message).await;
 
     let mut doc = state.scenario().clone();
     doc["vessels"] = json!([{"position": [0, 20], "course": 180, "speed": 10}]);
-    let (status, e) = post(&state, "/api/plan", &doc).await;
-    assert_eq!(status, StatusCode::BAD_REQUEST);
-    assert_eq!(e["field"], "vessels");
+    let message = "vessels: 1 vessels, more than the server's limit of 0";
+    refused(&state, &doc, "vessels", message).await;
 }
 
 #[tokio::test]

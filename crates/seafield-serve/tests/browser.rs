@@ -139,7 +139,7 @@ fn the_page_draws_the_route_and_replans_when_the_goal_is_dragged() {
         .path(Some(exe))
         .headless(true)
         .sandbox(false)
-        .window_size(Some((1280, 800)))
+        .window_size(Some((1400, 900)))
         .user_data_dir(Some(profile.clone()))
         .idle_browser_timeout(Duration::from_secs(120))
         .args(args)
