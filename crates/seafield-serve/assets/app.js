@@ -78,9 +78,17 @@ async function loadChart() {
   if (a.ok) { S.chart = a.body; render(); }
 }
 
+// The part of the plane the map shows (wider than S.view on one axis).
+function visibleBox() {
+  const T = transform();
+  const a = T.inv(0, T.h), b = T.inv(T.w, 0);
+  return {min: a, max: b};
+}
+
 async function loadField() {
   if (!S.view) return;
-  const a = await api('/api/field', {scenario: S.doc, min: S.view.min, max: S.view.max, cells: 9000});
+  const v = visibleBox();
+  const a = await api('/api/field', {scenario: S.doc, min: v.min, max: v.max, cells: 12000});
   if (a.ok) { S.field = a.body; render(); }
 }
 
@@ -191,7 +199,7 @@ async function loadGraticule() {
   S.grat = null;
   const f = S.doc.frame;
   if (!f || !S.view) return;
-  const v = S.view, edge = [];
+  const v = visibleBox(), edge = [];
   for (let i = 0; i <= 16; i++) {
     const a = v.min[0] + (v.max[0] - v.min[0]) * i / 16, b = v.min[1] + (v.max[1] - v.min[1]) * i / 16;
     edge.push([a, v.min[1]], [a, v.max[1]], [v.min[0], b], [v.max[0], b]);
@@ -564,7 +572,12 @@ document.querySelectorAll('[data-download]').forEach((b) => {
 
 // ---- start ----
 
-window.addEventListener('resize', () => render());
+let resized = null;
+window.addEventListener('resize', () => {
+  render();
+  clearTimeout(resized);
+  resized = setTimeout(() => { loadGraticule(); if ($('show-field').checked) loadField(); }, 300);
+});
 
 async function start() {
   const a = await api('/api/scenario');
