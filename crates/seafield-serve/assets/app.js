@@ -402,7 +402,7 @@ function render() {
   out.push(`<rect id="goal" class="goal" data-drag="goal" x="${T.X(g[0]) - 7}" y="${T.Y(g[1]) - 7}" width="14" height="14" transform="rotate(45 ${T.X(g[0])} ${T.Y(g[1])})"><title>goal</title></rect>`);
   // scale bar (Nm)
   const nm = niceBelow((T.w / 4) / k), px = nm * k;
-  out.push(`<g class="scale"><rect x="16" y="${T.h - 22}" width="${px}" height="4"/><text x="16" y="${T.h - 27}">${nm} Nm</text></g>`);
+  out.push(`<g class="scale"><rect class="scale-back" x="8" y="${T.h - 56}" width="${px + 16}" height="30"/><rect x="16" y="${T.h - 36}" width="${px}" height="4"/><text x="16" y="${T.h - 41}">${nm} Nm</text></g>`);
   svg.innerHTML = out.join('');
   svg.dataset.plans = String(S.plans);
   $('status-line').textContent = rep
