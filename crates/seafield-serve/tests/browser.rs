@@ -1,13 +1,15 @@
 //! The page in a real browser: headless Chromium, driven over the DevTools protocol
-//! (`headless_chrome`), loads the page from a server started here, sees the bundled
-//! example's route drawn, drags the goal with mouse events (Input.dispatchMouseEvent) and
-//! sees a new route, then takes a screenshot to `target/serve-screenshot.png`.
+//! (`headless_chrome`), loads the page from a server started here. With the bundled example
+//! it sees the route drawn, drags the goal with mouse events (Input.dispatchMouseEvent) and
+//! sees a new route, then takes a screenshot to `target/serve-screenshot.png`; with Imazu
+//! case 12 it clicks a vessel for its encounter and plays the replay.
 //!
-//! Without Chromium (`chromium` on the PATH, /usr/bin/chromium, or `CHROME`) the test says
-//! it skipped, unless `SEAFIELD_BROWSER_TEST=require` (as `.ci/run` sets): then it fails.
+//! Without Chromium (`chromium` on the PATH, /usr/bin/chromium, or `CHROME`) the tests say
+//! they skipped, unless `SEAFIELD_BROWSER_TEST=require` (as `.ci/run` sets): then they fail.
 
 use std::ffi::OsStr;
 use std::path::PathBuf;
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use headless_chrome::protocol::cdp::Input::{
@@ -82,18 +84,38 @@ fn mouse(tab: &Tab, kind: DispatchMouseEventTypeOption, x: f64, y: f64, pressed:
 
 /// The centre of an element, in CSS pixels of the viewport.
 fn centre(tab: &Tab, id: &str) -> (f64, f64) {
+    eval_point(tab, &format!("document.getElementById('{id}')"))
+}
+
+/// The centre of the element `element` (a JavaScript expression).
+fn eval_point(tab: &Tab, element: &str) -> (f64, f64) {
     let v = eval(
         tab,
         &format!(
-            "JSON.stringify((r => [r.x + r.width / 2, r.y + r.height / 2])(document.getElementById('{id}').getBoundingClientRect()))"
+            "JSON.stringify((r => [r.x + r.width / 2, r.y + r.height / 2])(({element}).getBoundingClientRect()))"
         ),
     );
     let xy: Vec<f64> = serde_json::from_str(v.as_str().expect("a string")).unwrap();
     (xy[0], xy[1])
 }
 
-#[test]
-fn the_page_draws_the_route_and_replans_when_the_goal_is_dragged() {
+/// A server for `scenario` (TOML) started in-process on a free port of 127.0.0.1, and
+/// headless Chromium with its page loaded; `None` (the test skips) without Chromium unless
+/// `SEAFIELD_BROWSER_TEST=require`.
+struct Page {
+    tab: Arc<Tab>,
+    _browser: Browser,
+    _runtime: tokio::runtime::Runtime,
+    profile: PathBuf,
+}
+
+impl Drop for Page {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.profile);
+    }
+}
+
+fn open_page(scenario: &str, name: &str) -> Option<Page> {
     let Some(exe) = chromium() else {
         let required = std::env::var("SEAFIELD_BROWSER_TEST").is_ok_and(|v| v == "require");
         assert!(
@@ -103,27 +125,22 @@ fn the_page_draws_the_route_and_replans_when_the_goal_is_dragged() {
         eprintln!(
             "skipped: no Chromium found (apt-get install chromium; SEAFIELD_BROWSER_TEST=require makes this a failure)"
         );
-        return;
+        return None;
     };
-
-    // The server, in-process, on a free port of 127.0.0.1, with the bundled example.
     let runtime = tokio::runtime::Runtime::new().unwrap();
     let listener = runtime
         .block_on(tokio::net::TcpListener::bind("127.0.0.1:0"))
         .unwrap();
     let url = format!("http://{}/", listener.local_addr().unwrap());
-    let file = parse_scenario_file(BUNDLED_SCENARIO, Format::Toml).unwrap();
-    let state = AppState::new(
-        &file,
-        BUNDLED_SCENARIO_NAME,
-        Vec::new(),
-        ServeOptions::default(),
-    )
-    .unwrap();
+    let file = parse_scenario_file(scenario, Format::Toml).unwrap();
+    let state = AppState::new(&file, name, Vec::new(), ServeOptions::default()).unwrap();
     runtime.spawn(seafield_serve::serve(listener, state));
 
-    let profile =
-        std::env::temp_dir().join(format!("seafield-browser-test-{}", std::process::id()));
+    let tag: String = name.chars().filter(char::is_ascii_alphanumeric).collect();
+    let profile = std::env::temp_dir().join(format!(
+        "seafield-browser-test-{}-{tag}",
+        std::process::id()
+    ));
     let args: Vec<&OsStr> = [
         "--disable-gpu",
         "--disable-background-networking",
@@ -151,15 +168,28 @@ fn the_page_draws_the_route_and_replans_when_the_goal_is_dragged() {
         .unwrap()
         .wait_until_navigated()
         .unwrap();
+    Some(Page {
+        tab,
+        _browser: browser,
+        _runtime: runtime,
+        profile,
+    })
+}
 
+#[test]
+fn the_page_draws_the_route_and_replans_when_the_goal_is_dragged() {
+    let Some(page) = open_page(BUNDLED_SCENARIO, BUNDLED_SCENARIO_NAME) else {
+        return;
+    };
+    let tab = &page.tab;
     // The bundled example's route is drawn.
     wait_until(
-        &tab,
+        tab,
         "(() => { const r = document.getElementById('route'); return !!r && Number(r.dataset.points) > 100 && !r.classList.contains('stale'); })()",
         "the route",
     );
     let points = eval(
-        &tab,
+        tab,
         "Number(document.getElementById('route').dataset.points)",
     );
     assert_eq!(
@@ -167,25 +197,25 @@ fn the_page_draws_the_route_and_replans_when_the_goal_is_dragged() {
         Value::from(201),
         "situation 4 is planned in 200 steps"
     );
-    let route0 = eval(&tab, "document.getElementById('route').getAttribute('d')");
-    let plans0 = eval(&tab, "Number(document.getElementById('map').dataset.plans)")
+    let route0 = eval(tab, "document.getElementById('route').getAttribute('d')");
+    let plans0 = eval(tab, "Number(document.getElementById('map').dataset.plans)")
         .as_u64()
         .unwrap();
     assert!(
-        eval(&tab, "document.getElementById('summary').textContent")
+        eval(tab, "document.getElementById('summary').textContent")
             .as_str()
             .unwrap()
             .contains("reached")
     );
 
     // Drag the goal 150 px to the right and 60 px down with the mouse.
-    let (x, y) = centre(&tab, "goal");
-    mouse(&tab, DispatchMouseEventTypeOption::MouseMoved, x, y, false);
-    mouse(&tab, DispatchMouseEventTypeOption::MousePressed, x, y, true);
+    let (x, y) = centre(tab, "goal");
+    mouse(tab, DispatchMouseEventTypeOption::MouseMoved, x, y, false);
+    mouse(tab, DispatchMouseEventTypeOption::MousePressed, x, y, true);
     for i in 1..=15 {
         let f = f64::from(i) / 15.0;
         mouse(
-            &tab,
+            tab,
             DispatchMouseEventTypeOption::MouseMoved,
             x + 150.0 * f,
             y + 60.0 * f,
@@ -194,7 +224,7 @@ fn the_page_draws_the_route_and_replans_when_the_goal_is_dragged() {
         std::thread::sleep(Duration::from_millis(30));
     }
     mouse(
-        &tab,
+        tab,
         DispatchMouseEventTypeOption::MouseReleased,
         x + 150.0,
         y + 60.0,
@@ -203,17 +233,17 @@ fn the_page_draws_the_route_and_replans_when_the_goal_is_dragged() {
 
     // A new route is planned to the new goal and drawn.
     wait_until(
-        &tab,
+        tab,
         &format!(
             "(() => {{ const r = document.getElementById('route'); return !S.inflight && !S.pending && Number(document.getElementById('map').dataset.plans) > {plans0} && r.getAttribute('d') !== {route0} && !r.classList.contains('stale'); }})()"
         ),
         "the new route",
     );
-    let goal = eval(&tab, "JSON.stringify(S.doc.goal.position)");
+    let goal = eval(tab, "JSON.stringify(S.doc.goal.position)");
     let goal: Vec<f64> = serde_json::from_str(goal.as_str().unwrap()).unwrap();
     assert!(goal[0] > 1.0, "the goal moved east: {goal:?}");
     let last = eval(
-        &tab,
+        tab,
         "JSON.stringify((p => [p.x, p.y])(S.report.points[S.report.points.length - 1]))",
     );
     let last: Vec<f64> = serde_json::from_str(last.as_str().unwrap()).unwrap();
@@ -225,7 +255,7 @@ fn the_page_draws_the_route_and_replans_when_the_goal_is_dragged() {
 
     // Half-way through the replay, for the picture.
     eval(
-        &tab,
+        tab,
         "(() => { const s = document.getElementById('time'); s.value = String(Math.round(Number(s.max) * 0.55)); s.dispatchEvent(new Event('input')); return true; })()",
     );
     let png = tab
@@ -242,7 +272,63 @@ fn the_page_draws_the_route_and_replans_when_the_goal_is_dragged() {
         "a real screenshot"
     );
     eprintln!("screenshot: {}", shot.display());
-    drop(tab);
-    drop(browser);
-    let _ = std::fs::remove_dir_all(&profile);
+}
+
+#[test]
+fn an_imazu_encounter_is_clicked_and_replayed() {
+    let case = include_str!("../../../examples/imazu/case-12.toml");
+    let Some(page) = open_page(case, "examples/imazu/case-12.toml") else {
+        return;
+    };
+    let tab = &page.tab;
+    wait_until(
+        tab,
+        "(() => { const r = document.getElementById('route'); return !!r && Number(r.dataset.points) > 100; })()",
+        "the route",
+    );
+    assert_eq!(
+        eval(
+            tab,
+            "document.querySelectorAll('#encounters tr.vessel-row').length"
+        ),
+        Value::from(3),
+        "one row per vessel"
+    );
+    // Click vessel 0 (a real mouse click on its mark): its encounter is shown.
+    let (x, y) = eval_point(tab, "document.querySelector('[data-drag=\"vessel:0\"]')");
+    mouse(tab, DispatchMouseEventTypeOption::MouseMoved, x, y, false);
+    mouse(tab, DispatchMouseEventTypeOption::MousePressed, x, y, true);
+    mouse(
+        tab,
+        DispatchMouseEventTypeOption::MouseReleased,
+        x,
+        y,
+        false,
+    );
+    wait_until(tab, "S.selected === 0", "vessel 0 selected");
+    let info = eval(tab, "document.getElementById('vessel-info').textContent");
+    let info = info.as_str().unwrap();
+    assert!(
+        info.contains("vessels[0]")
+            && info.contains("crossing")
+            && info.contains("DCPA")
+            && info.contains("rule 17"),
+        "{info}"
+    );
+    // Play: own ship and the vessels move together.
+    let before = eval(
+        tab,
+        "document.getElementById('own').getAttribute('points') + '|' + document.querySelector('[data-drag=\"vessel:1\"]').getAttribute('points')",
+    );
+    eval(tab, "document.getElementById('play').click(), true");
+    wait_until(tab, "S.t > 0.3 * S.report.duration_s", "the replay");
+    let after = eval(
+        tab,
+        "document.getElementById('own').getAttribute('points') + '|' + document.querySelector('[data-drag=\"vessel:1\"]').getAttribute('points')",
+    );
+    let (b, a) = (before.as_str().unwrap(), after.as_str().unwrap());
+    let (own_b, ves_b) = b.split_once('|').unwrap();
+    let (own_a, ves_a) = a.split_once('|').unwrap();
+    assert_ne!(own_b, own_a, "own ship moved");
+    assert_ne!(ves_b, ves_a, "the vessel moved");
 }
