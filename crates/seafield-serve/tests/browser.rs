@@ -192,10 +192,12 @@ fn the_page_draws_the_route_and_replans_when_the_goal_is_dragged() {
         tab,
         "Number(document.getElementById('route').dataset.points)",
     );
+    let file = parse_scenario_file(BUNDLED_SCENARIO, Format::Toml).unwrap();
+    let planned = seafield_io::plan_report(&file.scenario, None).unwrap();
     assert_eq!(
         points,
-        Value::from(201),
-        "situation 4 is planned in 200 steps"
+        Value::from(planned.plan.points.len()),
+        "every point of the bundled example's route is drawn"
     );
     let route0 = eval(tab, "document.getElementById('route').getAttribute('d')");
     let plans0 = eval(tab, "Number(document.getElementById('map').dataset.plans)")
