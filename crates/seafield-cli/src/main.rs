@@ -10,6 +10,7 @@ mod check;
 mod export;
 mod generate;
 mod plot;
+mod serve;
 
 use std::io::{self, Write};
 use std::path::{Path, PathBuf};
@@ -17,11 +18,11 @@ use std::process::ExitCode;
 
 use anyhow::{Result, anyhow, bail};
 use clap::{Args, Parser, Subcommand};
-use seafield::metrics::{self, RouteMetrics};
+use seafield::metrics::RouteMetrics;
 use seafield::{FramedScenario, Plan, Scenario};
 use seafield_io::{
-    Report, ReportEncounter, check_writable, read_scenario_file, write_atomic, write_report,
-    write_scenario_route_csv,
+    Planned, ReportEncounter, check_writable, plan_report, read_scenario_file, write_atomic,
+    write_report, write_scenario_route_csv,
 };
 
 use crate::plot::PlotFormat;
@@ -63,6 +64,7 @@ Examples:
   seafield generate --random 100 --seed 1 --out scenarios
   seafield bench scenarios --json bench.json
   seafield bench --random 2000 --seed 1
+  seafield serve examples/imazu/case-12.toml
 
 Run 'seafield plan --help' for the scenario file format.";
 
@@ -212,6 +214,9 @@ enum Command {
     /// Check that every leg of a route (GPX, RTZ, GeoJSON, CSV) keeps a scenario's safety distance
     #[command(long_about = check::CHECK_LONG_ABOUT, after_help = check::CHECK_AFTER_HELP)]
     Check(check::CheckArgs),
+    /// Plan in the browser: a local web server with an interactive page and a JSON API
+    #[command(long_about = serve::SERVE_LONG_ABOUT)]
+    Serve(serve::ServeArgs),
 }
 
 #[derive(Args, Debug)]
@@ -277,6 +282,7 @@ fn main() -> ExitCode {
         Command::Generate(args) => generate::generate_command(&args),
         Command::Bench(args) => bench::bench_command(&args),
         Command::Check(args) => check::check_command(&args),
+        Command::Serve(args) => serve::serve_command(&args),
     };
     match result {
         Ok(code) => ExitCode::from(code),
@@ -475,15 +481,11 @@ fn plan_command(args: &PlanArgs) -> Result<u8> {
     let chart_set = read.charts;
     let (scenario, framed) = (read.scenario, read.framed);
 
-    let planner = seafield::Planner::new(&scenario).map_err(|e| anyhow!("{file}: {e}"))?;
-    let mut plan = planner.plan();
-    // The shortest safe path is the report's reference length.
-    planner.fill_guide(&mut plan);
-    let metrics = metrics::evaluate_with(&plan.points, planner.index());
-    let mut report = Report::new(&scenario, &plan, &metrics);
-    if let Some(f) = &framed {
-        report = report.in_frame(f);
-    }
+    let Planned {
+        plan,
+        metrics,
+        report,
+    } = plan_report(&scenario, framed.as_ref()).map_err(|e| anyhow!("{file}: {e}"))?;
     write_atomic(&args.output, |w| write_report(w, &report))?;
     if let Some(p) = &args.csv {
         let frame = framed.as_ref().map(|f| &f.frame);
