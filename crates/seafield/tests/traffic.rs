@@ -319,6 +319,92 @@ fn without_vessels_nothing_changes() {
     assert!(p.encounters.is_empty());
 }
 
+/// Generated encounters whose routes once came too near a vessel: a turn-limited ship
+/// stood on (or turned away) until a coast or a second ship left no course that kept the
+/// distance. With the look-ahead (planner/lookahead.rs) each keeps it at every moment.
+#[test]
+fn generated_encounters_that_once_broke_the_distance_keep_it() {
+    use seafield::generate::encounters::{EncounterCategory, generate_encounter};
+    for (category, seed) in [
+        ("three-ship+obstacles", 10167863288173346746),
+        ("being-overtaken+obstacles", 17660402877912192711),
+        ("crossing-stand-on+obstacles", 8198481669602448603),
+        ("two-ship", 929935526794227673),
+        ("two-ship+obstacles", 13108499432361523981),
+        ("crossing-stand-on+obstacles", 17068902101159481018),
+    ] {
+        let c = EncounterCategory::from_name(category).expect("a category");
+        let s = generate_encounter(c, seed).scenario;
+        let p = plan(&s).expect("valid scenario");
+        let what = format!("{category} #{seed}");
+        assert!(p.outcome.is_reached(), "{what}: {:?}", p.outcome);
+        assert!(
+            p.vessel_breaches.is_empty(),
+            "{what}: {:?}",
+            p.vessel_breaches
+        );
+        for v in &s.vessels {
+            let (d, t) = sampled_min(&p, v);
+            let required = s.planner.safety_distance_nm + v.radius_nm;
+            assert!(
+                d >= required - 1e-9,
+                "{what}: {d} Nm < {required} Nm at t = {t} s"
+            );
+        }
+    }
+}
+
+/// A stand-on ship crossing a slow ship that comes from ahead on the port bow: she held on
+/// until only a turn to port was left (rule 17(c) forbids it), since her last-chance test
+/// counted alterations to either side. It counts those to starboard now, and a way out
+/// among them (the look-ahead), so she acts while one to starboard still keeps clear.
+#[test]
+fn a_stand_on_ship_acts_while_starboard_is_still_open() {
+    use seafield::generate::encounters::{EncounterCategory, generate_encounter};
+    let c = EncounterCategory::from_name("crossing-stand-on").expect("a category");
+    let s = generate_encounter(c, 18442798882172038530).scenario;
+    let p = planned(&s);
+    assert!(
+        p.encounters[0].compliance.complied(),
+        "{:?}",
+        p.encounters[0]
+    );
+    let a = p.encounters[0].first_alteration.expect("an alteration");
+    assert_eq!(
+        a.side,
+        seafield::traffic::compliance::Side::Starboard,
+        "{a:?}"
+    );
+}
+
+/// Overtaking at close quarters: the encounter was judged past and clear within the rules'
+/// horizon while its danger was read without one, so own ship resumed, was in danger
+/// again, altered again — 14° back and forth for ten steps, an alteration the judge (rightly)
+/// found not readily apparent. Both are read over the same horizon now.
+#[test]
+fn overtaking_ships_are_altered_for_once_not_back_and_forth() {
+    use seafield::generate::encounters::{EncounterCategory, generate_encounter};
+    let c = EncounterCategory::from_name("overtaking").expect("a category");
+    let s = generate_encounter(c, 3141633120705534392).scenario;
+    let p = planned(&s);
+    assert_eq!(seafield::metrics::chattering_steps(&p.points), 0);
+    assert!(
+        p.encounters[0].compliance.complied(),
+        "{:?}",
+        p.encounters[0]
+    );
+    let a = p.encounters[0].first_alteration.expect("an alteration");
+    assert!(a.size_deg >= 30.0 - 0.5, "{a:?}");
+    // Three ships: the overtaken one 3.35 Nm off, on the edge of close quarters (3 × the
+    // required 1.12 Nm), where the danger is read without a horizon. The encounter was
+    // ended just outside it and began again just inside: 40 chattering steps. Ending it is
+    // now read without a horizon out to the clear margin beyond close quarters.
+    let c = EncounterCategory::from_name("three-ship").expect("a category");
+    let s = generate_encounter(c, 3551688655473597086).scenario;
+    let p = planned(&s);
+    assert!(seafield::metrics::chattering_steps(&p.points) <= 1);
+}
+
 proptest! {
     #![proptest_config(Config {
         cases: 40,
