@@ -411,6 +411,31 @@ impl<'a> ObstacleIndex<'a> {
         );
     }
 
+    /// [`ObstacleIndex::primitives_near`] when at most `max` primitives are near `p`
+    /// (true); else `out` is left as it was and false is returned, having looked at no
+    /// more than `max + 1` of them.
+    pub fn primitives_near_at_most(
+        &self,
+        p: Vec2,
+        range_nm: f64,
+        max: usize,
+        out: &mut Vec<Primitive>,
+    ) -> bool {
+        let env = AABB::from_corners(
+            [p.x - range_nm, p.y - range_nm],
+            [p.x + range_nm, p.y + range_nm],
+        );
+        let start = out.len();
+        for q in self.primitives.locate_in_envelope_intersecting(&env) {
+            if out.len() - start == max {
+                out.truncate(start);
+                return false;
+            }
+            out.push(*q);
+        }
+        true
+    }
+
     /// A polygon obstacle whose solid part strictly contains `p` (inside its outer ring,
     /// outside its holes), if any. A large polygon is not scanned: the edges that the ray
     /// from `p` to the east may cross come from the R-tree ([`polygon_contains`]).

@@ -628,6 +628,11 @@ struct Nearby {
     /// (nothing is nearer); else 0.
     clear_nm: f64,
     loaded: bool,
+    /// The primitives within `field_nm` of `center`, in the order of their obstacles, when
+    /// there are at most [`PlannerOptions::field_scan_max`] of them (`field_listed`).
+    field: Vec<Primitive>,
+    field_nm: f64,
+    field_listed: bool,
 }
 
 /// The route as an iterator of points; see [`Planner::steps`].

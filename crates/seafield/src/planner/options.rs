@@ -48,6 +48,12 @@ pub struct PlannerOptions {
     /// near the stall, not whole (a stall beside a coast must not copy the coast).
     /// Default 1 024.
     pub local_whole_edges: usize,
+    /// The field reads the obstacles near the ship from a list loaded with the nearby
+    /// cache when at most this many primitives are within its detection range (a field
+    /// of circles, a small island: scanning a short list is cheaper than a walk of the
+    /// tree at every step); beyond it, through the index (a coast of thousands of edges).
+    /// Default 256.
+    pub field_scan_max: usize,
     /// Manoeuvre searches allowed in one plan. Default 50.
     pub max_maneuvers: usize,
     /// States one manoeuvre search may expand. Default 50 000.
@@ -80,6 +86,7 @@ impl Default for PlannerOptions {
             straight_run_nm: 8.0,
             local_radius_min_nm: 12.0,
             local_whole_edges: 1024,
+            field_scan_max: 256,
             max_maneuvers: 50,
             maneuver_expansions: 50_000,
             maneuver_horizon_nm: 6.0,

@@ -27,6 +27,20 @@ impl Steps<'_, '_> {
             n.clear_nm = 0.0;
             n.valid_nm = margin;
         }
+        // The field's list: every point the field is read at (the ship, a step ahead) is
+        // within the margin and a step of `center`.
+        n.field.clear();
+        n.field_nm = p.scenario.planner.detection_range_nm + margin + 2.0 * p.step_nm;
+        n.field_listed = n.clear_nm < n.field_nm
+            && p.index.primitives_near_at_most(
+                self.position,
+                n.field_nm,
+                p.options.field_scan_max,
+                &mut n.field,
+            );
+        if n.field_listed {
+            n.field.sort_by_key(|q| q.obstacle);
+        }
         n.loaded = true;
     }
 
@@ -43,6 +57,21 @@ impl Steps<'_, '_> {
         let range = self.planner.scenario.planner.detection_range_nm;
         let n = &self.nearby;
         if n.loaded && n.clear_nm - n.center.distance(p) >= range {
+            return;
+        }
+        if n.loaded && n.field_listed && n.center.distance(p) + range <= n.field_nm {
+            for group in n.field.chunk_by(|a, b| a.obstacle == b.obstacle) {
+                let mut best: Option<Nearest> = None;
+                for q in group {
+                    let near = q.nearest(p);
+                    if best.is_none_or(|b| near.clearance_nm < b.clearance_nm) {
+                        best = Some(near);
+                    }
+                }
+                if let Some(b) = best.filter(|b| b.clearance_nm < range) {
+                    self.scratch.push(b);
+                }
+            }
             return;
         }
         self.planner
