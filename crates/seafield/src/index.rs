@@ -624,6 +624,29 @@ mod tests {
     }
 
     #[test]
+    fn primitives_near_at_most_lists_them_all_or_none() {
+        let obstacles = field(3);
+        let index = ObstacleIndex::new(&obstacles);
+        let mut s = 5u64;
+        for _ in 0..100 {
+            let p = Vec2::new(rng(&mut s) * 40.0, rng(&mut s) * 40.0);
+            let r = rng(&mut s) * 6.0;
+            let mut all = Vec::new();
+            index.primitives_near(p, r, &mut all);
+            for max in [0, 1, all.len().saturating_sub(1), all.len(), all.len() + 5] {
+                let mut out = Vec::new();
+                let listed = index.primitives_near_at_most(p, r, max, &mut out);
+                assert_eq!(listed, all.len() <= max, "{p:?} {r} {max}");
+                if listed {
+                    assert_eq!(out, all);
+                } else {
+                    assert!(out.is_empty());
+                }
+            }
+        }
+    }
+
+    #[test]
     fn indexed_queries_match_a_linear_scan() {
         let obstacles = field(7);
         let index = ObstacleIndex::new(&obstacles);
