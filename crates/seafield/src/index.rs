@@ -268,12 +268,16 @@ impl PointDistance for ObstacleBox {
     }
 }
 
-/// The obstacles of a scenario in two R-trees: primitives, and obstacles' bounding boxes.
+/// The obstacles of a scenario in R-trees: primitives, every obstacle's bounding box, and
+/// the polygons' boxes alone.
 #[derive(Debug)]
 pub struct ObstacleIndex<'a> {
     obstacles: &'a [Obstacle],
     primitives: RTree<Primitive>,
     boxes: RTree<ObstacleBox>,
+    /// The polygons' boxes alone, for containment: a field of circles then asks an empty
+    /// tree, not one of every circle, whether a point is inside something.
+    polygons: RTree<ObstacleBox>,
 }
 
 /// The nearest obstacle to something and the clearance to it.
@@ -298,10 +302,16 @@ impl<'a> ObstacleIndex<'a> {
             });
             primitives_of(i, o, &mut prims);
         }
+        let polygons = boxes
+            .iter()
+            .filter(|b| matches!(obstacles[b.obstacle], Obstacle::Polygon(_)))
+            .cloned()
+            .collect();
         ObstacleIndex {
             obstacles,
             primitives: RTree::bulk_load(prims),
             boxes: RTree::bulk_load(boxes),
+            polygons: RTree::bulk_load(polygons),
         }
     }
 
@@ -440,7 +450,7 @@ impl<'a> ObstacleIndex<'a> {
     /// outside its holes), if any. A large polygon is not scanned: the edges that the ray
     /// from `p` to the east may cross come from the R-tree ([`polygon_contains`]).
     pub fn containing(&self, p: Vec2) -> Option<usize> {
-        self.boxes
+        self.polygons
             .locate_in_envelope_intersecting(&AABB::from_point([p.x, p.y]))
             .find(|b| match &self.obstacles[b.obstacle] {
                 Obstacle::Polygon(poly) => {
