@@ -77,6 +77,13 @@ fn first_alteration(p: &Plan) -> Option<(f64, f64)> {
     Some((p.points[i].t_s, total))
 }
 
+/// The generated encounter of a category (by its name) and seed.
+fn generated(category: &str, seed: u64) -> Scenario {
+    use seafield::generate::encounters::{EncounterCategory, generate_encounter};
+    let c = EncounterCategory::from_name(category).expect("a category");
+    generate_encounter(c, seed).scenario
+}
+
 fn planned(s: &Scenario) -> Plan {
     let p = plan(s).expect("valid scenario");
     assert!(p.outcome.is_reached(), "not reached: {:?}", p.outcome);
@@ -324,7 +331,6 @@ fn without_vessels_nothing_changes() {
 /// distance. With the look-ahead (planner/lookahead.rs) each keeps it at every moment.
 #[test]
 fn generated_encounters_that_once_broke_the_distance_keep_it() {
-    use seafield::generate::encounters::{EncounterCategory, generate_encounter};
     for (category, seed) in [
         ("three-ship+obstacles", 10167863288173346746),
         ("being-overtaken+obstacles", 17660402877912192711),
@@ -333,8 +339,7 @@ fn generated_encounters_that_once_broke_the_distance_keep_it() {
         ("two-ship+obstacles", 13108499432361523981),
         ("crossing-stand-on+obstacles", 17068902101159481018),
     ] {
-        let c = EncounterCategory::from_name(category).expect("a category");
-        let s = generate_encounter(c, seed).scenario;
+        let s = generated(category, seed);
         let p = plan(&s).expect("valid scenario");
         let what = format!("{category} #{seed}");
         assert!(p.outcome.is_reached(), "{what}: {:?}", p.outcome);
@@ -360,9 +365,7 @@ fn generated_encounters_that_once_broke_the_distance_keep_it() {
 /// among them (the look-ahead), so she acts while one to starboard still keeps clear.
 #[test]
 fn a_stand_on_ship_acts_while_starboard_is_still_open() {
-    use seafield::generate::encounters::{EncounterCategory, generate_encounter};
-    let c = EncounterCategory::from_name("crossing-stand-on").expect("a category");
-    let s = generate_encounter(c, 18442798882172038530).scenario;
+    let s = generated("crossing-stand-on", 18442798882172038530);
     let p = planned(&s);
     assert!(
         p.encounters[0].compliance.complied(),
@@ -383,9 +386,7 @@ fn a_stand_on_ship_acts_while_starboard_is_still_open() {
 /// found not readily apparent. Both are read over the same horizon now.
 #[test]
 fn overtaking_ships_are_altered_for_once_not_back_and_forth() {
-    use seafield::generate::encounters::{EncounterCategory, generate_encounter};
-    let c = EncounterCategory::from_name("overtaking").expect("a category");
-    let s = generate_encounter(c, 3141633120705534392).scenario;
+    let s = generated("overtaking", 3141633120705534392);
     let p = planned(&s);
     assert_eq!(seafield::metrics::chattering_steps(&p.points), 0);
     assert!(
@@ -399,8 +400,7 @@ fn overtaking_ships_are_altered_for_once_not_back_and_forth() {
     // required 1.12 Nm), where the danger is read without a horizon. The encounter was
     // ended just outside it and began again just inside: 40 chattering steps. Ending it is
     // now read without a horizon out to the clear margin beyond close quarters.
-    let c = EncounterCategory::from_name("three-ship").expect("a category");
-    let s = generate_encounter(c, 3551688655473597086).scenario;
+    let s = generated("three-ship", 3551688655473597086);
     let p = planned(&s);
     assert!(seafield::metrics::chattering_steps(&p.points) <= 1);
 }
