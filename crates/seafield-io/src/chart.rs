@@ -821,10 +821,19 @@ fn line(positions: &[geojson::Position], clip: &Clip, chart: &mut Chart) -> bool
 
 fn geo_ring(ring: &[geojson::Position], origin_lon: f64) -> GeoRing {
     let lons = unwrap_lons(ring, origin_lon);
-    lons.iter()
+    let mut out: GeoRing = lons
+        .iter()
         .zip(ring)
         .map(|(&l, p)| (l - origin_lon, p[1]))
-        .collect()
+        .collect();
+    // A ring closed as written stays closed exactly: the unwrapping adds the longitude
+    // steps one by one, and its rounding could leave the last vertex a few 1e-15° from
+    // the first (as projected, two vertices 1e-12 Nm apart, whose edges "cross").
+    if ring.len() > 1 && ring[0] == ring[ring.len() - 1] {
+        let last = out.len() - 1;
+        out[last] = out[0];
+    }
+    out
 }
 
 fn bounds(ring: &GeoRing) -> ((f64, f64), (f64, f64)) {
@@ -908,4 +917,38 @@ fn clip_to_box(ring: &GeoRing, shift: f64, clip: &Clip) -> Option<GeoRing> {
         }
     }
     Some(dense)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn a_ring_closed_as_written_stays_closed_exactly() {
+        // An islet of the OpenStreetMap coast of Norway (61.06° N), in a frame at 4.7° E:
+        // unwrapped step by step, its closing longitude came out 1e-15° off the first,
+        // and the projected ring was refused as crossing itself.
+        let ring: Vec<geojson::Position> = [
+            [4.907296, 61.059942],
+            [4.910788, 61.058165],
+            [4.911995, 61.056385],
+            [4.91162, 61.054034],
+            [4.907296, 61.059942],
+        ]
+        .iter()
+        .map(|p| geojson::Position::from(p.to_vec()))
+        .collect();
+        let g = geo_ring(&ring, 4.7);
+        assert_eq!(g.len(), 5);
+        assert_eq!(g[0], g[4]);
+        // Across the antimeridian the unwrapping still makes one island.
+        let across: Vec<geojson::Position> =
+            [[179.9, 0.0], [-179.9, 0.0], [-179.9, 0.1], [179.9, 0.0]]
+                .iter()
+                .map(|p| geojson::Position::from(p.to_vec()))
+                .collect();
+        let g = geo_ring(&across, 180.0);
+        assert!((g[1].0 - g[0].0 - 0.2).abs() < 1e-9, "{g:?}");
+        assert_eq!(g[0], g[3]);
+    }
 }
