@@ -59,7 +59,7 @@ pub(crate) fn outside_line(
         None => format!("{:.3}, {:.3} Nm", p.position.x, p.position.y),
     };
     Some(format!(
-        "{file}: the route leaves the charts' region (within chart_margin = {} Nm of the start and goal, less the safety distance) at t = {} s ({at}): land beyond it was not loaded; raise chart_margin",
+        "{file}: the route leaves the charts' region (within chart_margin = {} Nm of the start and goal, less the safety distance) at t = {} s ({at}): land beyond it was not loaded; raise chart_margin (or --chart-margin)",
         charts.options.margin_nm,
         seafield::model::fmt_num(p.t_s.round()),
     ))

@@ -21,7 +21,7 @@ use clap::{Args, Parser, Subcommand};
 use seafield::metrics::RouteMetrics;
 use seafield::{FramedScenario, Plan, Scenario};
 use seafield_io::{
-    Planned, ReportEncounter, check_writable, plan_report, read_scenario_file, write_atomic,
+    Planned, ReportEncounter, check_writable, plan_report, read_scenario_file_with, write_atomic,
     write_report, write_scenario_route_csv,
 };
 
@@ -162,7 +162,8 @@ relative to the scenario), for a scenario with a [frame]:
   MultiPoint are circles of radius_nm (default 0); lines are not yet supported. A feature
   with a depth (m: depth, DRVAL1 or VALSOU) is a hazard only when shallower than
   ship.draught + planner.under_keel_clearance (m, default 0). Only the region within
-  chart_margin (Nm, default 10) of the start-goal rectangle is loaded, and it is fenced in.
+  chart_margin (Nm, default 10; --chart-margin overrides it) of the start-goal rectangle is
+  loaded, and it is fenced in.
   Errors name the chart file and the feature: x.geojson: features[3]: ...
 Errors name the file, the key (e.g. obstacles[2].radius, 0-based) and the bad value.
 
@@ -269,6 +270,10 @@ struct PlanArgs {
     /// `charts`; repeatable; the scenario needs a [frame]
     #[arg(long = "chart", value_name = "FILE.geojson")]
     charts: Vec<PathBuf>,
+    /// Load the charts this far beyond the start-goal rectangle, Nm, instead of the
+    /// scenario's `chart_margin` (default 10)
+    #[arg(long = "chart-margin", value_name = "NM", allow_hyphen_values = true)]
+    chart_margin: Option<f64>,
 }
 
 fn main() -> ExitCode {
@@ -423,7 +428,12 @@ fn check_outputs(scenario: &Path, outputs: &[(&str, &Path)]) -> Result<()> {
 
 /// Runs `seafield plan`: the exit code of a plan, or an error for invalid input (exit 2).
 fn plan_command(args: &PlanArgs) -> Result<u8> {
-    let read = read_scenario_file(&args.scenario)?;
+    if let Some(m) = args.chart_margin {
+        if !(m.is_finite() && m > 0.0) {
+            bail!("--chart-margin {m}: must be a finite number of Nm greater than 0");
+        }
+    }
+    let read = read_scenario_file_with(&args.scenario, args.chart_margin)?;
     let file = shown(&args.scenario);
     let plot_format = match &args.plot {
         Some(p) => Some(PlotFormat::from_path(p).map_err(|m| anyhow!("{}: {m}", shown(p)))?),

@@ -640,3 +640,63 @@ fn the_bergen_example_is_reached_and_keeps_off_the_land() {
         .fold(f64::INFINITY, f64::min);
     assert!(least >= safety, "{least} < {safety}");
 }
+
+/// An island 9 Nm east of the route (5.3° E at 60.05° N).
+fn island_to_the_east() -> String {
+    feature(
+        &format!(
+            "{{\"type\": \"Polygon\", \"coordinates\": [{}]}}",
+            square(5.3, 60.05, 5.31, 60.052, true)
+        ),
+        "",
+    )
+}
+
+#[test]
+fn chart_margin_on_the_command_line_overrides_the_scenarios() {
+    // The scenario's own chart, loaded within its chart_margin of 12 Nm: the island is in.
+    let d = dir_with(&[
+        (
+            "s.toml",
+            &scenario("charts = [\"c.geojson\"]\nchart_margin = 12", ""),
+        ),
+        ("c.geojson", &collection(&[island_to_the_east()])),
+    ]);
+    let r = plan(&d.path, &[]);
+    assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
+    assert!(
+        r.stdout.contains(
+            "1 hazards from 1 features (0 deep enough, 0 outside the region within 12 Nm"
+        ),
+        "{}",
+        r.stdout
+    );
+    // --chart-margin 2: the same chart, the island beyond the region.
+    let r = plan(&d.path, &["--chart-margin", "2"]);
+    assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
+    assert!(
+        r.stdout
+            .contains("0 hazards from 1 features (0 deep enough, 1 outside the region within 2 Nm"),
+        "{}",
+        r.stdout
+    );
+    // And for --chart files too.
+    let d = dir_with(&[
+        ("s.toml", &scenario("", "")),
+        ("c.geojson", &collection(&[island_to_the_east()])),
+    ]);
+    let r = plan(&d.path, &["--chart", "c.geojson", "--chart-margin", "2"]);
+    assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
+    assert!(
+        r.stdout.contains("1 outside the region within 2 Nm"),
+        "{}",
+        r.stdout
+    );
+    // A margin that is no length: one line, exit 2.
+    for bad in ["nan", "-3", "0"] {
+        let r = plan(&d.path, &["--chart", "c.geojson", "--chart-margin", bad]);
+        assert_eq!(r.code, 2, "{bad}: {}{}", r.stdout, r.stderr);
+        let line = assert_one_line(&r);
+        assert!(line.contains("--chart-margin"), "{line}");
+    }
+}

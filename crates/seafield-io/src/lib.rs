@@ -122,6 +122,7 @@ pub use report::{
 pub use scenario::{
     ChartSet, Format, LoadedChart, ScenarioFile, parse_scenario, parse_scenario_bytes,
     parse_scenario_file, parse_scenario_file_bytes, read_scenario, read_scenario_file,
+    read_scenario_file_with,
 };
 pub use scenario_writer::{scenario_to_json, scenario_to_toml};
 pub use traffic::{ReportAlteration, ReportEncounter, ReportVesselBreach};

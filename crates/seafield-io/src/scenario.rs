@@ -465,10 +465,26 @@ pub fn read_scenario(path: &Path) -> Result<Scenario, ScenarioError> {
 /// # Errors
 /// As [`read_scenario`].
 pub fn read_scenario_file(path: &Path) -> Result<ScenarioFile, ScenarioError> {
+    read_scenario_file_with(path, None)
+}
+
+/// [`read_scenario_file`], with the charts loaded `chart_margin_nm` beyond the start–goal
+/// rectangle when it is given, instead of the file's `chart_margin` (`seafield plan
+/// --chart-margin`).
+///
+/// # Errors
+/// As [`read_scenario_file`].
+pub fn read_scenario_file_with(
+    path: &Path,
+    chart_margin_nm: Option<f64>,
+) -> Result<ScenarioFile, ScenarioError> {
     let bytes = std::fs::read(path)
         .map_err(|error| ScenarioError::new(Kind::Read { error }).with_path(path))?;
-    let file = parse_scenario_file_bytes(&bytes, Format::from_path(path))
+    let mut file = parse_scenario_file_bytes(&bytes, Format::from_path(path))
         .map_err(|e| e.with_path(path))?;
+    if let Some(m) = chart_margin_nm {
+        file.charts.options.margin_nm = m;
+    }
     // The scenario's charts, relative to its folder.
     let dir = path.parent().unwrap_or(Path::new(""));
     let files: Vec<String> = file
