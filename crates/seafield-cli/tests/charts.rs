@@ -53,15 +53,20 @@ fn square(lon0: f64, lat0: f64, lon1: f64, lat1: f64, ccw: bool) -> String {
     format!("[{}]", s.join(", "))
 }
 
-/// An island across the straight route, from 4.99° to 5.01° E, 60.05° N to 60.052° N.
-fn blocking(ccw: bool) -> String {
+/// A square island as a Polygon feature without properties (see [`square`]).
+fn island(lon0: f64, lat0: f64, lon1: f64, lat1: f64, ccw: bool) -> String {
     feature(
         &format!(
             "{{\"type\": \"Polygon\", \"coordinates\": [{}]}}",
-            square(4.99, 60.05, 5.01, 60.052, ccw)
+            square(lon0, lat0, lon1, lat1, ccw)
         ),
         "",
     )
+}
+
+/// An island across the straight route, from 4.99° to 5.01° E, 60.05° N to 60.052° N.
+fn blocking(ccw: bool) -> String {
+    island(4.99, 60.05, 5.01, 60.052, ccw)
 }
 
 struct Dir {
@@ -643,13 +648,7 @@ fn the_bergen_example_is_reached_and_keeps_off_the_land() {
 
 /// An island 9 Nm east of the route (5.3° E at 60.05° N).
 fn island_to_the_east() -> String {
-    feature(
-        &format!(
-            "{{\"type\": \"Polygon\", \"coordinates\": [{}]}}",
-            square(5.3, 60.05, 5.31, 60.052, true)
-        ),
-        "",
-    )
+    island(5.3, 60.05, 5.31, 60.052, true)
 }
 
 #[test]
