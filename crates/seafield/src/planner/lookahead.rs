@@ -15,9 +15,11 @@
 //! taken anyway (the steps' own checks then record any breach).
 //!
 //! The look-ahead decides which step to take, not whether a step is safe: the turn is
-//! followed in chords of at most [`TrafficParams::way_out_chord_deg`], checked with the
-//! chord's sagitta added to the distances, and every step actually taken is still checked
-//! exactly, over its whole length and time ([`super::checks`]).
+//! followed step by step as the ship sails it (in chords of at most
+//! [`TrafficParams::way_out_chord_deg`], with the sagitta added to the distances, when it
+//! takes more than [`TrafficParams::way_out_max_turn_steps`] steps), and every step
+//! actually taken is still checked exactly, over its whole length and time
+//! ([`super::checks`]).
 //!
 //! # Units
 //! Nm, knots, seconds, degrees true.
@@ -206,7 +208,7 @@ impl Steps<'_, '_> {
         let room = bound + 2.0 * pl.orbit_radius_nm + pl.step_nm;
         let chunk_s = dt.max(60.0);
         loop {
-            if self.static_state_safe_at(p, c) {
+            if self.planner.state_safe(p, c) {
                 let pl = self.planner;
                 if t >= horizon_end
                     || self
@@ -241,12 +243,6 @@ impl Steps<'_, '_> {
                 .threats
                 .iter()
                 .all(|&k| pl.vessels[k].step_clearance_nm(a, b, t0_s, t1_s) >= bound_nm)
-    }
-
-    /// The static turn-rate invariant ([`super::Planner::state_safe`]) at any point.
-    fn static_state_safe_at(&self, p: Vec2, course_deg: f64) -> bool {
-        let pl = self.planner;
-        pl.max_turn_deg.is_none() || pl.state_safe(p, course_deg)
     }
 
     /// The step to take instead of `chosen` (the step the route and the rules ask for, if
