@@ -289,6 +289,14 @@ impl Steps<'_, '_> {
                 && a_now.dangerous
                 && !a_now.stand_on_may_act
                 && self.last_chance(&movers, sides_of(self.traffic.tracks[k].encounter));
+            // Rule 17(c): for a crossing ship on her port side, a stand-on ship does not
+            // turn to port towards it while the two still close (back to the route
+            // included); she holds her course until the range opens (or the closest
+            // approach is beyond the rules' horizon).
+            let port_towards = self.traffic.tracks[k].encounter == Encounter::CrossingStandOn
+                && crate::units::turn_deg(self.course_deg, intended_deg)
+                    < -crate::traffic::compliance::TURN_STEP_DEG
+                && (0.0..cfg.horizon_s).contains(&cpa(&own_now, &movers[k]).tcpa_s);
             let track = &mut self.traffic.tracks[k];
             match track.phase {
                 Phase::Idle => {
@@ -313,7 +321,7 @@ impl Steps<'_, '_> {
                     let a_int = colregs::assess(&intended, &other, danger, cfg_k);
                     if a_now.stand_on_may_act || last_chance {
                         track.phase = Phase::StandOnActing;
-                    } else if !a_now.dangerous && !a_int.dangerous {
+                    } else if !a_now.dangerous && !a_int.dangerous && !port_towards {
                         track.phase = Phase::Idle;
                         track.ended_s = Some(self.t_s);
                     }
@@ -344,7 +352,9 @@ impl Steps<'_, '_> {
                                 && !(crossing
                                     && crosses_ahead(here, c, speed, &movers[k], cfg.horizon_s)))
                     };
-                    if (1..=n).all(|i| clear_on(self.course_deg + turn * i as f64 / n as f64)) {
+                    if !port_towards
+                        && (1..=n).all(|i| clear_on(self.course_deg + turn * i as f64 / n as f64))
+                    {
                         track.phase = Phase::Idle;
                         track.ended_s = Some(self.t_s);
                     }
@@ -368,7 +378,17 @@ impl Steps<'_, '_> {
             })
             .collect();
         if acting.is_empty() {
-            self.traffic.action = None;
+            // An alteration for another ship just ended: a stand-on ship keeps the course
+            // she has now (rule 17(a)(i)), not the one she had when that encounter began;
+            // turning back to it would be an alteration, to port as often as not (17(c)).
+            if self.traffic.action.take().is_some() {
+                let course_deg = self.course_deg;
+                for t in &mut self.traffic.tracks {
+                    if let Phase::StandOn { course_deg: held } = &mut t.phase {
+                        *held = course_deg;
+                    }
+                }
+            }
             return self.traffic.tracks.iter().find_map(|t| match t.phase {
                 Phase::StandOn { course_deg } => Some(course_deg),
                 _ => None,
