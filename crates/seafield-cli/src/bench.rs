@@ -107,7 +107,9 @@ Encounter table (scenarios with vessels only):
                 the planner's compliance reports by class (the class when the encounter
                 first became dangerous): % complied of the dangerous encounters
                 (complied/dangerous); '-' when none of the class was dangerous; '–' when
-                the planner gave no reports at all
+                the planner gave no reports at all. The line under the table counts,
+                of those not complied, the ones whose every breach another vessel's
+                rule or safety called for (the report's 'explained')
   dcpa min, dcpa p10, dcpa median
                 closest approach to each vessel over the route, Nm, centre to centre:
                 least, 10th percentile and median (nearest rank) over every vessel
@@ -486,6 +488,7 @@ pub fn bench_command(args: &BenchArgs) -> Result<u8> {
             .collect();
         out.push('\n');
         out += &traffic::table(&with, t);
+        out += &traffic::explained_line(t);
     }
     out += &format!(
         "\nplanning: {} scenarios in {:.3} s on {threads} thread{}: {} plans/s ({} per thread)\n",

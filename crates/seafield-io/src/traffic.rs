@@ -40,6 +40,10 @@ pub struct ReportEncounter {
     pub compliance: String,
     /// One line per rule not kept, what broke first first; empty unless breached.
     pub breaches: Vec<String>,
+    /// Breached, and every breach was a departure another vessel's rule or safety called
+    /// for (each line says which): the rules conflicted. `false` unless breached.
+    #[serde(default)]
+    pub explained: bool,
 }
 
 /// An alteration of course.
@@ -94,6 +98,7 @@ impl ReportEncounter {
             tcpa_s: e.tcpa_s,
             compliance: e.compliance.name().to_owned(),
             breaches,
+            explained: e.compliance.explained(),
         }
     }
 
@@ -109,8 +114,13 @@ impl ReportEncounter {
             other => other,
         };
         let compliance = self.compliance.replace('_', " ");
+        let explained = if self.explained {
+            ", rules in conflict"
+        } else {
+            ""
+        };
         format!(
-            "#{} {encounter} {compliance} (DCPA {:.2} Nm)",
+            "#{} {encounter} {compliance}{explained} (DCPA {:.2} Nm)",
             self.vessel, self.dcpa_nm
         )
     }
@@ -200,7 +210,7 @@ mod tests {
             Breach::CrossedAhead { t_s: 900.0 },
             Breach::StandOnAlteredEarly {
                 t_s: 30.0,
-                giving_way_to: None,
+                conflict: None,
             },
         ];
         let r = ReportEncounter::new(&report(
@@ -218,5 +228,39 @@ mod tests {
         );
         assert!(r.breaches[3].contains("12.5°") && r.breaches[3].contains("30"));
         assert_eq!(r.summary(), "#2 crossing give-way breached (DCPA 0.46 Nm)");
+        assert!(!r.explained);
+    }
+
+    #[test]
+    fn a_breach_another_vessel_called_for_is_explained() {
+        use seafield::traffic::compliance::Conflict;
+        let early = |conflict| Breach::StandOnAlteredEarly {
+            t_s: 30.0,
+            conflict,
+        };
+        let r = ReportEncounter::new(&report(
+            Encounter::CrossingStandOn,
+            Compliance::Breached(vec![early(Some(Conflict::ActingAloneFor(1)))]),
+        ));
+        assert!(r.explained);
+        assert_eq!(
+            r.breaches[0],
+            "rule 17(a)(i): stand-on vessel altered course at t=30 s, before she may act \
+             alone, acting alone for vessels[1] under rule 17(a)(ii) (the rules conflict; \
+             keeping clear came first)"
+        );
+        assert_eq!(
+            r.summary(),
+            "#2 crossing stand-on breached, rules in conflict (DCPA 0.46 Nm)"
+        );
+        // One unexplained breach beside it, and the whole is not.
+        let r = ReportEncounter::new(&report(
+            Encounter::CrossingStandOn,
+            Compliance::Breached(vec![
+                early(Some(Conflict::GivingWayTo(0))),
+                Breach::CrossedAhead { t_s: 900.0 },
+            ]),
+        ));
+        assert!(!r.explained);
     }
 }

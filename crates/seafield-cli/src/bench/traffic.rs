@@ -53,6 +53,9 @@ pub struct VesselRow {
     pub compliance: Option<&'static str>,
     /// The breaches of the rules, first what broke first.
     pub breaches: Vec<String>,
+    /// Breached, and every breach explained by another vessel's rule or by safety
+    /// ([`Compliance::explained`]).
+    pub explained: bool,
 }
 
 /// A scenario's figures against its vessels.
@@ -152,6 +155,7 @@ pub fn evaluate(
                     Some(Compliance::Breached(b)) => b.iter().map(Breach::describe).collect(),
                     _ => Vec::new(),
                 },
+                explained: report.is_some_and(|r| r.compliance.explained()),
             }
         })
         .collect();
@@ -178,6 +182,9 @@ pub struct ClassCompliance {
     pub complied: usize,
     /// `complied` as a percentage of `dangerous`.
     pub complied_pct: Option<f64>,
+    /// Of the others, those whose every breach another vessel's rule or safety called
+    /// for (the rules conflicted).
+    pub explained: usize,
 }
 
 /// The traffic figures of a category, or of all.
@@ -252,6 +259,7 @@ pub fn aggregate<'a>(
                     let e = classes.entry(class).or_default();
                     e.dangerous += 1;
                     e.complied += usize::from(c == "complied");
+                    e.explained += usize::from(v.explained);
                 }
             }
         }
@@ -352,6 +360,31 @@ pub fn table(categories: &[(&str, &TrafficAggregate)], total: &TrafficAggregate)
     let body = rows.len();
     rows.push(line("total", total));
     super::render(&rows, body)
+}
+
+/// One line under the encounter table: of the dangerous encounters of each class that
+/// were not complied with, how many broke a rule only where another vessel's rule or
+/// safety came first (`explained/not complied`); empty when none was breached.
+pub fn explained_line(total: &TrafficAggregate) -> String {
+    let Some(m) = &total.compliance else {
+        return String::new();
+    };
+    let cells: Vec<String> = CLASSES
+        .iter()
+        .zip(CLASS_HEADERS)
+        .filter_map(|(&class, header)| {
+            let c = m.get(class_name(class))?;
+            let breached = c.dangerous - c.complied;
+            (breached > 0).then(|| format!("{header} {}/{breached}", c.explained))
+        })
+        .collect();
+    if cells.is_empty() {
+        return String::new();
+    }
+    format!(
+        "not complied but explained (another vessel's rule or safety came first): {}\n",
+        cells.join(", ")
+    )
 }
 
 #[cfg(test)]

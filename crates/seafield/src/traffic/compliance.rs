@@ -167,10 +167,25 @@ pub enum Breach {
     StandOnAlteredEarly {
         /// When, s.
         t_s: f64,
-        /// The vessel own ship was giving way to then, if any: the rules conflicted, and
-        /// keeping clear of that one came first.
-        giving_way_to: Option<usize>,
+        /// The duty to another vessel the alteration answered, if any: the rules
+        /// conflicted, and that one came first.
+        conflict: Option<Conflict>,
     },
+}
+
+/// A duty to another vessel that an alteration answered while it broke a rule towards
+/// this one: with several vessels the rules can conflict, and keeping clear comes first
+/// (rule 2(b)).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Conflict {
+    /// Own ship was giving way to this vessel then (the alteration fell within that
+    /// encounter, from its onset, or the start of the alteration that answered it, to its
+    /// closest approach).
+    GivingWayTo(usize),
+    /// Own ship stood on for this vessel and the alteration was her action alone under
+    /// rule 17(a)(ii)/(b), taken at that encounter's trigger (its first alteration, and
+    /// not an early one).
+    ActingAloneFor(usize),
 }
 
 /// Whether the behaviour towards one vessel complied with the rules.
@@ -275,13 +290,18 @@ impl Breach {
             Breach::CrossedAhead { t_s } => {
                 format!("crossed ahead of the stand-on vessel at t={t_s:.0} s")
             }
-            Breach::StandOnAlteredEarly { t_s, giving_way_to } => match giving_way_to {
+            Breach::StandOnAlteredEarly { t_s, conflict } => match conflict {
                 None => format!(
                     "stand-on vessel altered course at t={t_s:.0} s, before she may act alone"
                 ),
-                Some(j) => format!(
+                Some(Conflict::GivingWayTo(j)) => format!(
                     "stand-on vessel altered course at t={t_s:.0} s, before she may act alone, \
                      to give way to vessels[{j}] (the rules conflict; keeping clear came first)"
+                ),
+                Some(Conflict::ActingAloneFor(j)) => format!(
+                    "stand-on vessel altered course at t={t_s:.0} s, before she may act alone, \
+                     acting alone for vessels[{j}] under rule 17(a)(ii) (the rules conflict; \
+                     keeping clear came first)"
                 ),
             },
         };
@@ -289,10 +309,29 @@ impl Breach {
     }
 }
 
+impl Breach {
+    /// Whether the report explains the breach by a duty that came first: another
+    /// vessel's rule ([`Conflict`]), or safety (no alteration to starboard would have
+    /// kept every vessel at the safety distance).
+    pub fn explained(&self) -> bool {
+        match self {
+            Breach::StandOnAlteredEarly { conflict, .. } => conflict.is_some(),
+            Breach::AlteredToPort { starboard_open, .. } => !starboard_open,
+            _ => false,
+        }
+    }
+}
+
 impl Compliance {
     /// True unless a rule was broken: [`Compliance::NotApplicable`] counts as complied.
     pub fn complied(&self) -> bool {
         !matches!(self, Compliance::Breached(_))
+    }
+
+    /// True when rules were broken and every breach is [`Breach::explained`]: the
+    /// departures a conflict of rules or safety called for, and nothing else.
+    pub fn explained(&self) -> bool {
+        matches!(self, Compliance::Breached(list) if list.iter().all(Breach::explained))
     }
 
     /// `not_applicable`, `complied` or `breached`, as in reports.
@@ -333,21 +372,46 @@ pub fn evaluate_with(
         .enumerate()
         .map(|(k, v)| Judge::new(points, scenario, v, *traffic).report(k))
         .collect();
-    // A stand-on ship that altered early while she had to give way to another ship kept
-    // one rule by breaking the other: say which.
+    // A stand-on ship that altered early while she had to give way to another ship, or
+    // acted alone for another she stood on for, kept one rule by breaking the other: say
+    // which.
     let giving_way: Vec<(usize, f64, f64)> = reports
         .iter()
         .filter(|r| r.role == Some(Role::GiveWay))
-        .filter_map(|r| r.dangerous_from_s.map(|from| (r.vessel, from, r.tcpa_s)))
+        .filter_map(|r| {
+            // From the onset, or from the alteration that answered it when that began at
+            // the point before (an alteration starts at the point before its first turn).
+            let from = r.dangerous_from_s?;
+            let from = r.first_alteration.map_or(from, |a| a.t_s.min(from));
+            Some((r.vessel, from, r.tcpa_s))
+        })
+        .collect();
+    let acting_alone: Vec<(usize, f64)> = reports
+        .iter()
+        .filter(|r| r.role == Some(Role::StandOn))
+        .filter(|r| match &r.compliance {
+            Compliance::Breached(list) => !list
+                .iter()
+                .any(|b| matches!(b, Breach::StandOnAlteredEarly { .. })),
+            _ => true,
+        })
+        .filter_map(|r| r.first_alteration.map(|a| (r.vessel, a.t_s)))
         .collect();
     for r in &mut reports {
         if let Compliance::Breached(list) = &mut r.compliance {
             for b in list.iter_mut() {
-                if let Breach::StandOnAlteredEarly { t_s, giving_way_to } = b {
-                    *giving_way_to = giving_way
+                if let Breach::StandOnAlteredEarly { t_s, conflict } = b {
+                    let t = *t_s;
+                    *conflict = giving_way
                         .iter()
-                        .find(|&&(j, from, until)| j != r.vessel && from <= *t_s && *t_s <= until)
-                        .map(|&(j, ..)| j);
+                        .find(|&&(j, from, until)| j != r.vessel && from <= t && t <= until)
+                        .map(|&(j, ..)| Conflict::GivingWayTo(j))
+                        .or_else(|| {
+                            acting_alone
+                                .iter()
+                                .find(|&&(j, at)| j != r.vessel && at == t)
+                                .map(|&(j, _)| Conflict::ActingAloneFor(j))
+                        });
                 }
             }
         }
@@ -566,7 +630,7 @@ impl<'a> Judge<'a> {
                 a.t_s,
                 Breach::StandOnAlteredEarly {
                     t_s: a.t_s,
-                    giving_way_to: None,
+                    conflict: None,
                 },
             ));
         }
@@ -1306,7 +1370,7 @@ mod tests {
         let r = one(&turned(0.0, 600.0, 90.0, 2400.0), crossing_from_port());
         let want = Breach::StandOnAlteredEarly {
             t_s: 600.0,
-            giving_way_to: None,
+            conflict: None,
         };
         assert_eq!(breaches(&r), vec![want]);
         assert_eq!(want.rule(), 17);
