@@ -507,3 +507,16 @@ fn acting_alone_for_one_ship_explains_an_early_alteration_for_another() {
     );
     assert_eq!(p.encounters[1].first_alteration.unwrap().t_s, 2220.0);
 }
+
+/// Being overtaken by one ship while a second crosses from port, own ship acted alone for
+/// the first by turning 45° to port (either side is allowed for an overtaken ship): towards
+/// the crossing one (rule 17(c)). While she stands on for a crossing ship on her port side,
+/// her alterations for others are to starboard first.
+#[test]
+fn an_alteration_for_one_ship_is_not_to_port_towards_a_crossing_one() {
+    let s = generated("two-ship", 55);
+    let p = planned(&s);
+    for e in &p.encounters {
+        assert!(e.compliance.complied(), "{e:?}");
+    }
+}

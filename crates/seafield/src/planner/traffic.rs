@@ -36,7 +36,8 @@
 //!   resumes.
 //!
 //! Several vessels: the alteration must suit all of them (safety first); the sides allowed
-//! are those every acting encounter allows, starboard when they disagree.
+//! are those every acting encounter allows, starboard when they disagree, and starboard
+//! while own ship stands on for a crossing ship on her port side.
 //!
 //! # Units
 //! Nm, knots, seconds, degrees true.
@@ -544,9 +545,15 @@ impl Steps<'_, '_> {
         let pl = self.planner;
         let tp = pl.options.traffic;
         let cfg = &pl.scenario.colregs;
+        // A crossing ship on the port side that own ship stands on for counts too: an
+        // alteration to port for another ship would be one towards her (rule 17(c)).
         let starboard_only = acting
             .iter()
-            .any(|&k| sides_of(self.traffic.tracks[k].encounter) == Sides::Starboard);
+            .any(|&k| sides_of(self.traffic.tracks[k].encounter) == Sides::Starboard)
+            || self.traffic.tracks.iter().any(|t| {
+                matches!(t.phase, Phase::StandOn { .. })
+                    && t.encounter == Encounter::CrossingStandOn
+            });
         // The sides the rules allow first; then, safety before the rules, the other one,
         // but only when the allowed sides cannot even keep the bare required distance (the
         // report then says which rule was not kept).
