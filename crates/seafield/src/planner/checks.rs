@@ -131,9 +131,58 @@ impl Steps<'_, '_> {
         (self.step_safe(to) && self.planner.state_safe(to, course_deg)).then_some(to)
     }
 
+    /// The course change of the last step (the first step's against the initial course),
+    /// degrees; 0 before the first.
+    pub(super) fn last_turn_deg(&self) -> f64 {
+        let n = self.pending.len();
+        if n < 2 {
+            return 0.0;
+        }
+        turn_deg(
+            self.pending[n - 2].course_deg,
+            self.pending[n - 1].course_deg,
+        )
+    }
+
+    /// Whether a step turning by `turn` from the present course is calm ([`calm_pair`]).
+    pub(super) fn calm(&self, turn: f64) -> bool {
+        calm_pair(
+            self.last_turn_deg(),
+            turn,
+            self.planner.options.reversal_turn_deg,
+        )
+    }
+
     /// The admissible course nearest to `desired_deg` within the turn limit, and where
-    /// the step on it ends.
+    /// the step on it ends; calmed ([`Steps::calmed`]).
     pub(super) fn nearest_admissible(&self, desired_deg: f64) -> Option<(f64, Vec2)> {
+        let found = self.nearest_admissible_uncalmed(desired_deg);
+        self.calmed(found)
+    }
+
+    /// A step that would reverse a turn of more than [`crate::metrics::CHATTER_TURN_DEG`]
+    /// by more than [`PlannerOptions::reversal_turn_deg`] is replaced by the step that turns
+    /// by that much only (straight on by default), when that one is admissible: as a rudder
+    /// passes amidships before it is put over the other way, and the route does not chatter
+    /// from side to side. Safety first: a reversal that only a sharp turn back makes
+    /// admissible is still taken.
+    pub(super) fn calmed(&self, found: Option<(f64, Vec2)>) -> Option<(f64, Vec2)> {
+        let (course, _) = found?;
+        let turn = turn_deg(self.course_deg, course);
+        if self.calm(turn) {
+            return found;
+        }
+        let eased = normalize_course_deg(
+            self.course_deg + turn.signum() * self.planner.options.reversal_turn_deg,
+        );
+        match self.admissible(eased) {
+            Some(to) => Some((eased, to)),
+            None => found,
+        }
+    }
+
+    /// [`Steps::nearest_admissible`] before it is calmed.
+    fn nearest_admissible_uncalmed(&self, desired_deg: f64) -> Option<(f64, Vec2)> {
         let (lo, hi) = match self.planner.max_turn_deg {
             Some(t) => (-t, t),
             None => (-180.0, 180.0),
@@ -205,4 +254,11 @@ impl Steps<'_, '_> {
         }
         best.map(|(_, c, to)| (c, to))
     }
+}
+
+/// Whether a step turning by `next` degrees after one that turned by `last` is calm: `last`
+/// is at most [`crate::metrics::CHATTER_TURN_DEG`], or `next` turns at most `cap` the other
+/// way ([`PlannerOptions::reversal_turn_deg`]).
+pub(super) fn calm_pair(last: f64, next: f64, cap: f64) -> bool {
+    last.abs() <= crate::metrics::CHATTER_TURN_DEG || next * last.signum() >= -cap - 1e-9
 }

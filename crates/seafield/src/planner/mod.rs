@@ -889,7 +889,14 @@ impl<'p, 'a> Steps<'p, 'a> {
             && matches!(self.mode, Mode::Field)
             && self.force(goal).norm() > 0.0
         {
-            let c = self.field_course(goal);
+            let mut c = self.field_course(goal);
+            // Every course is clear here, so a reversal is always calmed.
+            let turn = turn_deg(self.course_deg, c);
+            if !self.calm(turn) {
+                c = normalize_course_deg(
+                    self.course_deg + turn.signum() * pl.options.reversal_turn_deg,
+                );
+            }
             self.t_s += s.planner.time_step_s;
             self.take(self.position + course_to_unit(c) * pl.step_nm, c);
             if self.stalled() {
@@ -906,9 +913,8 @@ impl<'p, 'a> Steps<'p, 'a> {
         let desired = ruled.unwrap_or(intended);
         let hinted = match self.path_hint {
             Some(h) if ruled.is_none() && self.admissible(desired).is_none() => {
-                let turn_ok = pl
-                    .max_turn_deg
-                    .is_none_or(|t| turn_deg(self.course_deg, h).abs() <= t);
+                let turn = turn_deg(self.course_deg, h);
+                let turn_ok = pl.max_turn_deg.is_none_or(|t| turn.abs() <= t) && self.calm(turn);
                 turn_ok
                     .then(|| self.admissible(h).map(|to| (h, to)))
                     .flatten()

@@ -70,6 +70,22 @@ pub struct PlannerOptions {
     /// The longest landing of a turn-limited ship on a passage's mid-line, steps.
     /// Default 64.
     pub max_landing_steps: usize,
+    /// After a step that turned by more than [`crate::metrics::CHATTER_TURN_DEG`] to one
+    /// side, the next turns at most this much to the other side, degrees, unless only a
+    /// sharper turn back is admissible (safety first): a reversal of the rudder passes
+    /// amidships, and the route does not chatter from side to side (the field alternating
+    /// between two obstacles, the nearest admissible course alternating between the two
+    /// edges of the refused courses along a wall). Default 0: a straight step between.
+    pub reversal_turn_deg: f64,
+    /// Steps over which a swinging of the field's course is looked for
+    /// ([`PlannerOptions::wobble_reversals`]). Default 12.
+    pub wobble_window: usize,
+    /// Turns of more than [`crate::metrics::CHATTER_TURN_DEG`] that change side this many
+    /// times within [`PlannerOptions::wobble_window`] steps, while the field steers, make
+    /// a stall: the field is swinging the ship between obstacles, and the guide takes
+    /// over (0: never). Default 2 (a turn out, one back and out again; a single turn out
+    /// and back round an obstacle is sailed on).
+    pub wobble_reversals: usize,
     /// The steering for vessels.
     pub traffic: TrafficParams,
 }
@@ -93,6 +109,9 @@ impl Default for PlannerOptions {
             unlimited_search_turn_deg: 45.0,
             rejoin_window: 48,
             max_landing_steps: 64,
+            reversal_turn_deg: 0.0,
+            wobble_window: 12,
+            wobble_reversals: 2,
             traffic: TrafficParams::default(),
         }
     }

@@ -418,6 +418,9 @@ pub(super) fn chord_point(path: &[Vec2], cum: &[f64], p: Vec2, from_nm: f64, ste
 /// such manoeuvre of at most `max_steps` steps exists
 /// ([`super::PlannerOptions::max_landing_steps`]).
 ///
+/// `calm(first, then)` accepts the first step's turn and the even turns after it (see
+/// [`super::Steps::calm`]); a manoeuvre it refuses is not taken.
+///
 /// The first course is found by bisection on the final distance from the line, which is
 /// continuous in it for a fixed number of steps, so the manoeuvre ends on the line to
 /// rounding; the fewest steps that do it are taken.
@@ -428,6 +431,7 @@ pub(super) fn landing_plan(
     step_nm: f64,
     max_turn_deg: f64,
     max_steps: usize,
+    calm: impl Fn(f64, f64) -> bool,
 ) -> Option<Vec<(f64, Vec2)>> {
     let u = (exit - entry).normalized()?;
     let line_deg = unit_to_course_deg(u);
@@ -494,7 +498,12 @@ pub(super) fn landing_plan(
                 let c1 = normalize_course_deg(line_deg + 0.5 * (a + b));
                 // Landed before the exit, and not behind the ship.
                 let (_, along) = end(c1, n);
-                if along > 0.0 && along + step_nm < (exit - p).dot(u) {
+                // Nor a turn one way and straight back (the first step against the
+                // others), nor a reversal of the ship's last turn: the landing is sailed
+                // as one smooth turn.
+                let first = turn_deg(c_deg, c1);
+                let then = -turn_deg(line_deg, c1) / (n - 1) as f64;
+                if along > 0.0 && along + step_nm < (exit - p).dot(u) && calm(first, then) {
                     return Some(steps(c1, n));
                 }
             }
@@ -516,7 +525,8 @@ mod tests {
         let (mut p, mut c) = (Vec2::ZERO, 45.0);
         let step = 0.1;
         let mut landed = false;
-        let plan = landing_plan(p, c, (entry, exit), step, 10.0, 64).expect("a landing");
+        let plan =
+            landing_plan(p, c, (entry, exit), step, 10.0, 64, |_, _| true).expect("a landing");
         for (next, q) in plan {
             assert!(turn_deg(c, next).abs() <= 10.0 + 1e-9, "{c} -> {next}");
             assert!((q.distance(p) - step).abs() < 1e-12);
@@ -525,7 +535,10 @@ mod tests {
         }
         assert!(landed);
         // On the line and along it: nothing more to do.
-        assert_eq!(landing_plan(p, c, (entry, exit), step, 10.0, 64), None);
+        assert_eq!(
+            landing_plan(p, c, (entry, exit), step, 10.0, 64, |_, _| true),
+            None
+        );
         assert!((p.x - 2.0).abs() < 1e-9, "{p:?}");
         assert!(turn_deg(0.0, c).abs() < 1e-6, "{c}");
     }

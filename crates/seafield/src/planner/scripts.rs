@@ -122,6 +122,11 @@ impl Steps<'_, '_> {
             pl.step_nm,
             turn,
             pl.options.max_landing_steps,
+            |first, then| {
+                let cap = pl.options.reversal_turn_deg;
+                checks::calm_pair(self.last_turn_deg(), first, cap)
+                    && checks::calm_pair(first, then, cap)
+            },
         ) else {
             return false;
         };

@@ -43,7 +43,37 @@ impl Steps<'_, '_> {
                 .position
                 .distance(self.pending[n - 1 - K].position)
                 < 2.0 * self.planner.step_nm;
-        shuttling || self.since_progress >= self.planner.stall_window
+        shuttling || self.since_progress >= self.planner.stall_window || self.wobbling()
+    }
+
+    /// The field swings the ship from side to side: within the last
+    /// [`PlannerOptions::wobble_window`] steps, the turns of more than
+    /// [`crate::metrics::CHATTER_TURN_DEG`] change side at least
+    /// [`PlannerOptions::wobble_reversals`] times (straight steps between them do not
+    /// count: the calmed reversals of [`Steps::calmed`] are still a swing). Koren and
+    /// Borenstein's oscillation between close obstacles and in narrow passages: the field
+    /// alone will not settle, so it is a stall, and the guide takes the ship through.
+    /// Only in the field's own mode: a guide is followed on.
+    pub(super) fn wobbling(&self) -> bool {
+        let o = &self.planner.options;
+        if !matches!(self.mode, Mode::Field) || o.wobble_reversals == 0 {
+            return false;
+        }
+        let n = self.pending.len();
+        let w = o.wobble_window.min(n.saturating_sub(1));
+        let mut side = 0.0;
+        let mut reversals = 0;
+        for k in n - w..n {
+            let t = turn_deg(self.pending[k - 1].course_deg, self.pending[k].course_deg);
+            if t.abs() <= crate::metrics::CHATTER_TURN_DEG {
+                continue;
+            }
+            if side != 0.0 && t.signum() != side {
+                reversals += 1;
+            }
+            side = t.signum();
+        }
+        reversals >= o.wobble_reversals
     }
 
     /// Makes sure the start-to-goal guide is known; false (and the outcome set to
