@@ -160,6 +160,73 @@ impl SelectionFunction<Primitive> for SegmentNear {
     }
 }
 
+/// Selects the primitives nearer than `clearance` to segment `a`–`b` whose boxes meet
+/// `reach` ([`ObstacleIndex::primitives_along`]). A branch is entered only when its box
+/// comes that near the segment itself, not merely its box: the box of a long diagonal leg
+/// may hold a whole coast that the leg passes far from.
+struct Corridor {
+    a: Vec2,
+    b: Vec2,
+    clearance: f64,
+    /// The clearance with a margin above rounding: branches are only pruned by it.
+    grow: f64,
+    reach: AABB<[f64; 2]>,
+}
+
+impl SelectionFunction<Primitive> for Corridor {
+    fn should_unpack_parent(&self, envelope: &AABB<[f64; 2]>) -> bool {
+        envelope.intersects(&self.reach)
+            && segment_box_distance(self.a, self.b, envelope) <= self.grow
+    }
+    fn should_unpack_leaf(&self, leaf: &Primitive) -> bool {
+        leaf.envelope().intersects(&self.reach)
+            && leaf.segment_clearance_nm(self.a, self.b) < self.clearance
+    }
+}
+
+/// The distance from segment `a`–`b` to a box, Nm (0 when they meet). Apart, two convex
+/// polygons are nearest at a vertex of one of them: an end of the segment or a corner of
+/// the box.
+fn segment_box_distance(a: Vec2, b: Vec2, envelope: &AABB<[f64; 2]>) -> f64 {
+    let (l, h) = (envelope.lower(), envelope.upper());
+    let (lo, hi) = (Vec2::new(l[0], l[1]), Vec2::new(h[0], h[1]));
+    if segment_meets_box(a, b, lo, hi) {
+        return 0.0;
+    }
+    let ends = envelope
+        .distance_2(&[a.x, a.y])
+        .min(envelope.distance_2(&[b.x, b.y]))
+        .sqrt();
+    [lo, hi, Vec2::new(lo.x, hi.y), Vec2::new(hi.x, lo.y)]
+        .into_iter()
+        .map(|c| point_segment_distance(c, a, b))
+        .fold(ends, f64::min)
+}
+
+/// True when segment `a`–`b` meets the box `lo`–`hi` (Liang–Barsky clipping).
+fn segment_meets_box(a: Vec2, b: Vec2, lo: Vec2, hi: Vec2) -> bool {
+    let d = b - a;
+    let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
+    for (p, dp, l, h) in [(a.x, d.x, lo.x, hi.x), (a.y, d.y, lo.y, hi.y)] {
+        if dp == 0.0 {
+            if p < l || p > h {
+                return false;
+            }
+        } else {
+            let (mut ta, mut tb) = ((l - p) / dp, (h - p) / dp);
+            if ta > tb {
+                std::mem::swap(&mut ta, &mut tb);
+            }
+            t0 = t0.max(ta);
+            t1 = t1.min(tb);
+            if t0 > t1 {
+                return false;
+            }
+        }
+    }
+    true
+}
+
 /// Selects the primitives nearer than `clearance` to an annulus
 /// ([`ObstacleIndex::annulus_near`]).
 struct AnnulusNear {
@@ -335,6 +402,58 @@ impl<'a> ObstacleIndex<'a> {
             .locate_with_selection_function(sel)
             .next()
             .is_some()
+    }
+
+    /// Every primitive nearer than `clearance_nm` to segment `a`–`b`
+    /// ([`Primitive::segment_clearance_nm`]), in the order of the tree's iterators (so the
+    /// order in which [`ObstacleIndex::primitives_near`] lists them, less the others).
+    /// Only the branches whose boxes come within the clearance of the segment itself are
+    /// entered: `O(log n + k)` for `k` primitives in the corridor, however long and
+    /// slanted the segment.
+    pub fn primitives_along(
+        &self,
+        a: Vec2,
+        b: Vec2,
+        clearance_nm: f64,
+    ) -> impl Iterator<Item = &Primitive> + '_ {
+        let inf = f64::INFINITY;
+        self.primitives_along_in(
+            a,
+            b,
+            clearance_nm,
+            Vec2::new(-inf, -inf),
+            Vec2::new(inf, inf),
+        )
+    }
+
+    /// Those of [`ObstacleIndex::primitives_along`] whose boxes meet the box `lo`–`hi`,
+    /// in the same order.
+    pub fn primitives_along_in(
+        &self,
+        a: Vec2,
+        b: Vec2,
+        clearance_nm: f64,
+        lo: Vec2,
+        hi: Vec2,
+    ) -> impl Iterator<Item = &Primitive> + '_ {
+        let grow = clearance_nm * (1.0 + 1e-9) + 1e-12 * (1.0 + a.norm().max(b.norm()));
+        let (l, h) = (
+            [lo.x.max(a.x.min(b.x) - grow), lo.y.max(a.y.min(b.y) - grow)],
+            [hi.x.min(a.x.max(b.x) + grow), hi.y.min(a.y.max(b.y) + grow)],
+        );
+        // Boxes apart: nothing (`from_corners` would order the corners into a box between).
+        let reach = if l[0] <= h[0] && l[1] <= h[1] {
+            AABB::from_corners(l, h)
+        } else {
+            AABB::new_empty()
+        };
+        self.primitives.locate_with_selection_function(Corridor {
+            a,
+            b,
+            clearance: clearance_nm,
+            grow,
+            reach,
+        })
     }
 
     /// True when some primitive comes nearer than `clearance_nm` to the annulus
@@ -858,5 +977,49 @@ mod tests {
         // Both answers are exercised.
         assert!((100..450).contains(&near_segments), "{near_segments}");
         assert!((100..450).contains(&near_annuli), "{near_annuli}");
+    }
+
+    #[test]
+    fn primitives_along_are_those_of_a_scan_in_the_order_of_the_box_query() {
+        let obstacles = chart(5);
+        let index = ObstacleIndex::new(&obstacles);
+        let mut s = 29u64;
+        let mut listed = 0;
+        for k in 0..300 {
+            // Long slanted legs across the big ring, and short ones.
+            let a = Vec2::new(rng(&mut s) * 48.0 - 4.0, rng(&mut s) * 50.0 - 4.0);
+            let b = a + Vec2::new(rng(&mut s) - 0.5, rng(&mut s) - 0.5) * [1.0, 40.0][k % 2];
+            let c = [0.1, 1.0, 2.5][k % 3];
+            // The box query lists them all (and more), in the tree's order.
+            let (mid, reach) = ((a + b) * 0.5, 0.5 * a.distance(b) + c);
+            let mut boxed = Vec::new();
+            index.primitives_near(mid, reach, &mut boxed);
+            let want: Vec<Primitive> = boxed
+                .into_iter()
+                .filter(|q| q.segment_clearance_nm(a, b) < c)
+                .collect();
+            let got: Vec<Primitive> = index.primitives_along(a, b, c).copied().collect();
+            assert_eq!(got, want, "{a:?}-{b:?} within {c}");
+            listed += got.len();
+            // Within a box: the same, less those whose boxes miss it.
+            let (lo, hi) = (a - Vec2::new(1.0, 2.0), a + Vec2::new(3.0, 0.5));
+            let env = AABB::from_corners([lo.x, lo.y], [hi.x, hi.y]);
+            let inside: Vec<Primitive> = want
+                .iter()
+                .filter(|q| q.envelope().intersects(&env))
+                .copied()
+                .collect();
+            let got: Vec<Primitive> = index
+                .primitives_along_in(a, b, c, lo, hi)
+                .copied()
+                .collect();
+            assert_eq!(got, inside, "{a:?}-{b:?} in {lo:?}-{hi:?}");
+        }
+        assert!(listed > 10_000, "{listed}");
+        // A box apart from the corridor holds nothing.
+        let (a, b) = (Vec2::new(8.0, 20.0), Vec2::new(32.0, 20.0));
+        assert!(index.primitives_along(a, b, 1.0).next().is_some());
+        let far = index.primitives_along_in(a, b, 1.0, Vec2::new(40.0, 0.0), Vec2::new(50.0, 5.0));
+        assert_eq!(far.count(), 0);
     }
 }

@@ -14,6 +14,10 @@
 //! # Units
 //! Nm.
 
+use std::collections::HashMap;
+
+use rstar::RTreeObject;
+
 use crate::geometry::{Vec2, closest_on_segment, segments_intersect};
 use crate::index::{ObstacleIndex, Primitive, Shape};
 use crate::units::{course_to_unit, normalize_course_deg, turn_deg, unit_to_course_deg};
@@ -54,58 +58,112 @@ pub(super) struct Gap {
     pub width_nm: f64,
 }
 
-/// The tightest gap the path segment `a`–`b` squeezes through: two primitives on opposite
-/// sides of it, each within `band_nm` of it, and the pinch between them no farther than
-/// `band_nm` from the segment.
-fn gap_on(a: Vec2, b: Vec2, prims: &[Primitive], band_nm: f64) -> Option<Gap> {
-    let dir = b - a;
+/// The side of path segment `a`–`b` that a primitive within `band_nm` of it is on (0 to
+/// the left, 1 to the right, by where it is nearest to the segment); `None` when it is
+/// farther, crosses the segment or touches its line there.
+fn side_of(q: &Primitive, a: Vec2, b: Vec2, band_nm: f64) -> Option<usize> {
+    if q.segment_clearance_nm(a, b) >= band_nm {
+        return None;
+    }
+    let (c, d, _) = core(q);
+    let (on_core, on_path) = closest_pair(c, d, a, b)?;
+    let side = (b - a).cross(on_core - on_path);
+    if side > 0.0 {
+        Some(0)
+    } else if side < 0.0 {
+        Some(1)
+    } else {
+        None
+    }
+}
+
+/// The gap between `p`, left of path segment `a`–`b`, and `q`, right of it, when its
+/// midpoint is no farther than `band_nm` from the segment (and the two do not meet).
+fn pair_gap(p: &Primitive, q: &Primitive, a: Vec2, b: Vec2, band_nm: f64) -> Option<Gap> {
+    let (pa, pb, pr) = core(p);
+    let (qa, qb, qr) = core(q);
+    let (cp, cq) = closest_pair(pa, pb, qa, qb)?;
+    let n = (cq - cp).normalized()?;
+    let (sp, sq) = (cp + n * pr, cq - n * qr);
+    let width = (cq - cp).norm() - pr - qr;
+    let mid = (sp + sq) * 0.5;
+    if mid.distance(closest_on_segment(mid, a, b)) > band_nm {
+        return None;
+    }
+    let mut along = n.perp();
+    if along.dot(b - a) < 0.0 {
+        along = -along;
+    }
+    Some(Gap {
+        mid,
+        along,
+        width_nm: width,
+    })
+}
+
+/// The tightest gap narrower than `below_nm` that the path segment `a`–`b` squeezes
+/// through: two primitives of `index` on opposite sides of it ([`side_of`]), each within
+/// `band_nm` of it, and the pinch between them no farther than `band_nm` from the
+/// segment ([`pair_gap`]). Of equally tight gaps, the first of the pairs in the order of
+/// the index's iterators (left primitive first, then right), so that the answer is that of
+/// every pair compared, whatever the order the pairs are looked at in.
+///
+/// Not every pair is compared: the primitives come from the corridor about the segment
+/// ([`ObstacleIndex::primitives_along`]), and for each one of the smaller side, only the
+/// other side's primitives whose boxes come within the tightest width so far of its box
+/// are tried ([`ObstacleIndex::primitives_along_in`]): a pair narrower than that has
+/// points that near each other. Beside a coast with nothing across, nothing is paired.
+fn gap_on(a: Vec2, b: Vec2, index: &ObstacleIndex<'_>, band_nm: f64, below_nm: f64) -> Option<Gap> {
     let mut sides: [Vec<&Primitive>; 2] = [Vec::new(), Vec::new()];
-    for q in prims {
-        if q.segment_clearance_nm(a, b) >= band_nm {
-            continue;
-        }
-        let (c, d, _) = core(q);
-        let Some((on_core, on_path)) = closest_pair(c, d, a, b) else {
-            continue;
-        };
-        let side = dir.cross(on_core - on_path);
-        if side > 0.0 {
-            sides[0].push(q);
-        } else if side < 0.0 {
-            sides[1].push(q);
+    // Each primitive in the corridor, by its place in the tree (the same primitive the
+    // queries below meet again): its side and its rank on that side.
+    let mut rank: HashMap<*const Primitive, (usize, usize)> = HashMap::new();
+    for q in index.primitives_along(a, b, band_nm) {
+        if let Some(s) = side_of(q, a, b, band_nm) {
+            rank.insert(std::ptr::from_ref(q), (s, sides[s].len()));
+            sides[s].push(q);
         }
     }
-    let mut best: Option<Gap> = None;
-    for p in &sides[0] {
-        for q in &sides[1] {
-            let (pa, pb, pr) = core(p);
-            let (qa, qb, qr) = core(q);
-            let Some((cp, cq)) = closest_pair(pa, pb, qa, qb) else {
+    if sides.iter().any(Vec::is_empty) {
+        return None;
+    }
+    let outer = usize::from(sides[1].len() < sides[0].len());
+    // The tightest gap so far with the ranks of its left and right primitives.
+    let mut best: Option<(Gap, usize, usize)> = None;
+    for (k, o) in sides[outer].iter().enumerate() {
+        let bound = best.map_or(below_nm, |(g, _, _)| g.width_nm).max(0.0);
+        let env = o.envelope();
+        let (l, h) = (env.lower(), env.upper());
+        let scale = 1.0 + l[0].abs().max(l[1].abs()).max(h[0].abs()).max(h[1].abs());
+        let grow = bound * (1.0 + 1e-9) + 1e-12 * scale;
+        let (lo, hi) = (
+            Vec2::new(l[0] - grow, l[1] - grow),
+            Vec2::new(h[0] + grow, h[1] + grow),
+        );
+        for q in index.primitives_along_in(a, b, band_nm, lo, hi) {
+            let Some(&(s, r)) = rank.get(&std::ptr::from_ref(q)) else {
                 continue;
             };
-            let Some(n) = (cq - cp).normalized() else {
+            if s == outer {
+                continue;
+            }
+            let (i, j, left, right) = if outer == 0 {
+                (k, r, *o, q)
+            } else {
+                (r, k, q, *o)
+            };
+            let Some(g) = pair_gap(left, right, a, b, band_nm) else {
                 continue;
             };
-            let (sp, sq) = (cp + n * pr, cq - n * qr);
-            let width = (cq - cp).norm() - pr - qr;
-            let mid = (sp + sq) * 0.5;
-            if mid.distance(closest_on_segment(mid, a, b)) > band_nm {
-                continue;
-            }
-            let mut along = n.perp();
-            if along.dot(dir) < 0.0 {
-                along = -along;
-            }
-            if best.is_none_or(|g| width < g.width_nm) {
-                best = Some(Gap {
-                    mid,
-                    along,
-                    width_nm: width,
-                });
+            let tighter = best.is_none_or(|(bg, bi, bj)| {
+                g.width_nm < bg.width_nm || (g.width_nm == bg.width_nm && (i, j) < (bi, bj))
+            });
+            if g.width_nm < below_nm && tighter {
+                best = Some((g, i, j));
             }
         }
     }
-    best
+    best.map(|(g, _, _)| g)
 }
 
 /// Most points tried along one leg of the path for where it may leave for a passage's
@@ -207,17 +265,14 @@ pub(super) fn through_gaps(
         clear(back, on)
     };
     let mut out = vec![first];
-    let mut prims = Vec::new();
     let mut i = 0;
     while i + 1 < path.len() {
         let (a, b) = (*out.last().expect("never empty"), path[i + 1]);
-        let reach = 0.5 * a.distance(b) + p.clear_nm + p.band_nm;
-        prims.clear();
-        index.primitives_near((a + b) * 0.5, reach, &mut prims);
         // Only a narrow gap (a path between two obstacles it merely touches on either side,
         // an inner tangent, is safe as it is), and one not passed already.
-        let gap = gap_on(a, b, &prims, p.clear_nm + p.band_nm).filter(|g| {
-            (2.0 * p.clear_nm..2.0 * (p.clear_nm + p.band_nm)).contains(&g.width_nm)
+        let wide = 2.0 * (p.clear_nm + p.band_nm);
+        let gap = gap_on(a, b, index, p.clear_nm + p.band_nm, wide).filter(|g| {
+            (2.0 * p.clear_nm..wide).contains(&g.width_nm)
                 && passed.iter().all(|m: &Vec2| m.distance(g.mid) > p.step_nm)
         });
         let mut next = i + 1;
@@ -507,7 +562,166 @@ pub(super) fn landing_plan(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::obstacle::{Circle, Obstacle};
+    use crate::obstacle::{Circle, Obstacle, Polygon, Polyline};
+
+    /// The gap search as it was, every pair of opposite primitives compared: the oracle
+    /// for [`gap_on`]. Also how many pairs are as tight as the answer but give another gap
+    /// (ties that the order must break).
+    fn gap_pairwise(a: Vec2, b: Vec2, prims: &[Primitive], band_nm: f64) -> (Option<Gap>, usize) {
+        let dir = b - a;
+        let mut sides: [Vec<&Primitive>; 2] = [Vec::new(), Vec::new()];
+        for q in prims {
+            if q.segment_clearance_nm(a, b) >= band_nm {
+                continue;
+            }
+            let (c, d, _) = core(q);
+            let Some((on_core, on_path)) = closest_pair(c, d, a, b) else {
+                continue;
+            };
+            let side = dir.cross(on_core - on_path);
+            if side > 0.0 {
+                sides[0].push(q);
+            } else if side < 0.0 {
+                sides[1].push(q);
+            }
+        }
+        let mut all = Vec::new();
+        let mut best: Option<Gap> = None;
+        for p in &sides[0] {
+            for q in &sides[1] {
+                let (pa, pb, pr) = core(p);
+                let (qa, qb, qr) = core(q);
+                let Some((cp, cq)) = closest_pair(pa, pb, qa, qb) else {
+                    continue;
+                };
+                let Some(n) = (cq - cp).normalized() else {
+                    continue;
+                };
+                let (sp, sq) = (cp + n * pr, cq - n * qr);
+                let width = (cq - cp).norm() - pr - qr;
+                let mid = (sp + sq) * 0.5;
+                if mid.distance(closest_on_segment(mid, a, b)) > band_nm {
+                    continue;
+                }
+                let mut along = n.perp();
+                if along.dot(dir) < 0.0 {
+                    along = -along;
+                }
+                let g = Gap {
+                    mid,
+                    along,
+                    width_nm: width,
+                };
+                all.push(g);
+                if best.is_none_or(|g| width < g.width_nm) {
+                    best = Some(g);
+                }
+            }
+        }
+        let ties = best.map_or(0, |g| {
+            all.iter()
+                .filter(|h| h.width_nm == g.width_nm && **h != g)
+                .count()
+        });
+        (best, ties)
+    }
+
+    fn uniform(seed: &mut u64) -> f64 {
+        *seed ^= *seed << 13;
+        *seed ^= *seed >> 7;
+        *seed ^= *seed << 17;
+        (*seed >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// Circles, squares on a grid (whose parallel sides give equally tight pairs),
+    /// triangles and lines, about the origin.
+    fn random_field(seed: &mut u64) -> Vec<Obstacle> {
+        let mut out = Vec::new();
+        let count = 2 + (uniform(seed) * 14.0) as usize;
+        for _ in 0..count {
+            let at =
+                |seed: &mut u64| Vec2::new(uniform(seed) * 12.0 - 6.0, uniform(seed) * 12.0 - 6.0);
+            let c = at(seed);
+            let kind = (uniform(seed) * 6.0) as usize;
+            out.push(match kind {
+                0 => Obstacle::Circle(Circle {
+                    center: c,
+                    radius_nm: uniform(seed) * 1.0,
+                }),
+                1..=3 => {
+                    let (x, y) = (c.x.round(), c.y.round());
+                    let s = 1.0 + (uniform(seed) * 2.0).floor();
+                    Obstacle::Polygon(Polygon::new(vec![
+                        Vec2::new(x, y),
+                        Vec2::new(x + s, y),
+                        Vec2::new(x + s, y + s),
+                        Vec2::new(x, y + s),
+                    ]))
+                }
+                4 => {
+                    let (d, e) = (at(seed), at(seed));
+                    Obstacle::Polygon(Polygon::new(vec![c, c + (d - c) * 0.3, c + (e - c) * 0.3]))
+                }
+                _ => {
+                    let (d, e) = (at(seed), at(seed));
+                    Obstacle::Line(Polyline::new(vec![c, c + (d - c) * 0.4, d + (e - d) * 0.2]))
+                }
+            });
+        }
+        out
+    }
+
+    #[test]
+    fn the_indexed_gap_search_finds_what_comparing_every_pair_finds() {
+        let mut seed = 0x5EA_F1E1D_u64;
+        let (mut found, mut tied, mut cut) = (0, 0, 0);
+        for case in 0..4000 {
+            let obstacles = random_field(&mut seed);
+            let index = ObstacleIndex::new(&obstacles);
+            // Every primitive, in the tree's order (as the old search was given them).
+            let mut prims = Vec::new();
+            index.primitives_near(Vec2::ZERO, 1e9, &mut prims);
+            // Legs on the grid too (through squares' corners, along their sides).
+            let mut end = || {
+                let p = Vec2::new(
+                    uniform(&mut seed) * 14.0 - 7.0,
+                    uniform(&mut seed) * 14.0 - 7.0,
+                );
+                if case % 3 == 0 {
+                    Vec2::new(p.x.round() + 0.5, p.y.round())
+                } else {
+                    p
+                }
+            };
+            let (a, b) = (end(), end());
+            let band = 0.2 + uniform(&mut seed) * 2.5;
+            let below = match case % 4 {
+                0 => f64::INFINITY,
+                1 => 2.0 * band,
+                _ => uniform(&mut seed) * 3.0,
+            };
+            let (old, ties) = gap_pairwise(a, b, &prims, band);
+            let want = old.filter(|g| g.width_nm < below);
+            if old.is_some() && want.is_none() {
+                cut += 1;
+            }
+            if want.is_some() {
+                found += 1;
+                tied += usize::from(ties > 0);
+            }
+            assert_eq!(
+                gap_on(a, b, &index, band, below),
+                want,
+                "case {case}: {a:?} {b:?}"
+            );
+        }
+        // The cases compared are not all empty, and some have ties to break and gaps wider
+        // than the bound.
+        assert!(
+            found > 1000 && tied > 60 && cut > 250,
+            "{found} {tied} {cut}"
+        );
+    }
 
     #[test]
     fn a_turn_limited_ship_lands_on_a_line_exactly() {
