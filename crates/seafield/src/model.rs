@@ -752,9 +752,6 @@ fn validate_holes(i: usize, p: &Polygon) -> Result<(), ValidationError> {
     if holes.is_empty() {
         return Ok(());
     }
-    let mut rings: Vec<&[Vec2]> = vec![p.vertices()];
-    rings.extend(holes.iter().map(|h| h.vertices()));
-    let closed = vec![true; rings.len()];
     let name = |r: usize| {
         if r == 0 {
             "vertices".to_string()
@@ -763,7 +760,7 @@ fn validate_holes(i: usize, p: &Polygon) -> Result<(), ValidationError> {
         }
     };
     let ring = |r: usize| if r == 0 { p } else { &holes[r - 1] };
-    if let Some(((ra, ea), (rb, eb))) = crate::obstacle::first_crossing(&rings, &closed) {
+    if let Some(((ra, ea), (rb, eb))) = p.rings_crossing() {
         // Report it on the later ring (a hole), naming the edge of each as written.
         let edge = |r: usize, k: usize| {
             let poly = ring(r);

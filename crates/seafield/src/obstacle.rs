@@ -37,6 +37,39 @@ pub struct Polygon {
     /// last and the first) that it is.
     written_edges: Vec<usize>,
     written_len: usize,
+    /// [`Polygon::self_intersection`] and [`Polygon::rings_crossing`], each computed once:
+    /// the rings never change after construction, and a scenario is validated more than
+    /// once on its way to the planner (as read, in its frame, by [`crate::Planner::new`]).
+    crossings: Memo<Crossings>,
+}
+
+/// What the crossing searches of one polygon found.
+#[derive(Clone, Debug, Default)]
+struct Crossings {
+    outer: std::sync::OnceLock<Option<(usize, usize)>>,
+    rings: std::sync::OnceLock<Option<RingsCrossing>>,
+}
+
+/// Two edges of different rings of a polygon, or of one ring, that share a point, as
+/// `(ring, edge)` pairs: ring 0 the outer ring, ring `h + 1` hole `h` (see
+/// [`Polygon::rings_crossing`]).
+pub type RingsCrossing = ((usize, usize), (usize, usize));
+
+/// A value derived from the rest of a struct, cached: never part of its equality, nor of
+/// its debug form.
+#[derive(Clone, Default)]
+struct Memo<T>(T);
+
+impl<T> std::fmt::Debug for Memo<T> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str("..")
+    }
+}
+
+impl<T> PartialEq for Memo<T> {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
 }
 
 impl Polygon {
@@ -78,6 +111,7 @@ impl Polygon {
             holes: Vec::new(),
             written_edges,
             written_len,
+            crossings: Memo::default(),
         }
     }
     /// A polygon with holes: `outer` is the outer ring and each of `holes` a ring inside
@@ -89,6 +123,7 @@ impl Polygon {
     pub fn with_holes(outer: Vec<Vec2>, holes: Vec<Vec<Vec2>>) -> Self {
         let mut p = Polygon::new(outer);
         p.holes = holes.into_iter().map(Polygon::new).collect();
+        p.crossings = Memo::default();
         p
     }
     /// The holes, each as a hole-less polygon of its ring (open, counter-clockwise; its
@@ -164,90 +199,172 @@ impl Polygon {
     /// of their first vertices: the crossing with the lowest first edge, and the lowest
     /// second edge for it. `O(n log n)` for rings whose edges are short beside the ring
     /// (an R-tree of the edges' boxes).
+    /// Computed once per polygon (as are [`Polygon::rings_crossing`]'s).
     pub fn self_intersection(&self) -> Option<(usize, usize)> {
-        first_crossing(&[&self.vertices], &[true]).map(|((_, a), (_, b))| (a, b))
+        *self.crossings.0.outer.get_or_init(|| {
+            first_crossing(&[&self.vertices], &[true]).map(|((_, a), (_, b))| (a, b))
+        })
+    }
+    /// Finds two edges, of the outer ring and the holes taken together, that cross or
+    /// touch (edges next to each other in one ring excepted), as `(ring, edge)` pairs, ring
+    /// 0 the outer ring and ring `h + 1` hole `h`, edge `k` starting at the ring's vertex
+    /// `k`: the crossing with the lowest first edge (in the order of the rings, then the
+    /// edges), and the lowest second edge for it. `None` without holes.
+    pub fn rings_crossing(&self) -> Option<RingsCrossing> {
+        *self.crossings.0.rings.get_or_init(|| {
+            if self.holes.is_empty() {
+                return None;
+            }
+            let mut rings: Vec<&[Vec2]> = vec![&self.vertices];
+            rings.extend(self.holes.iter().map(|h| h.vertices.as_slice()));
+            first_crossing(&rings, &vec![true; rings.len()])
+        })
     }
 }
 
-/// An edge of one of several rings or polylines, for the crossing search.
+/// Consecutive edges of one part grouped into a chain for the crossing search
+/// ([`first_crossing`]): the tree holds chains, not edges, so it is this many times smaller.
+/// Any count finds the same crossing; 8 is a little faster than 4 or 16 on coasts of 10⁵
+/// and 10⁶ vertices.
+pub const CROSSING_CHAIN_EDGES: usize = 8;
+
+/// A chain of consecutive edges `start..start + len` of part `part`, with the box of them
+/// all, for the crossing search.
 #[derive(Clone, Copy, Debug)]
-struct EdgeBox {
-    ring: u32,
-    edge: u32,
-    a: Vec2,
-    b: Vec2,
+struct Chain {
+    part: u32,
+    start: u32,
+    len: u32,
+    /// Index among the chains, in the order of the parts and then the edges.
+    id: u32,
+    lo: Vec2,
+    hi: Vec2,
 }
 
-impl rstar::RTreeObject for EdgeBox {
+impl rstar::RTreeObject for Chain {
     type Envelope = rstar::AABB<[f64; 2]>;
     fn envelope(&self) -> Self::Envelope {
-        rstar::AABB::from_corners([self.a.x, self.a.y], [self.b.x, self.b.y])
+        rstar::AABB::from_corners([self.lo.x, self.lo.y], [self.hi.x, self.hi.y])
     }
+}
+
+/// True when the closed boxes `lo..hi` and `lo2..hi2` share a point.
+fn boxes_meet(lo: Vec2, hi: Vec2, lo2: Vec2, hi2: Vec2) -> bool {
+    lo.x <= hi2.x && lo2.x <= hi.x && lo.y <= hi2.y && lo2.y <= hi.y
 }
 
 /// The first two edges, among the rings (`closed[r]`) or open polylines (`!closed[r]`) of
 /// `parts`, that share a point, as `(part, edge)` pairs (edge `k` starts at point `k`),
 /// the lower one first; edges next to each other in one part (sharing a point) are not
 /// compared. The pair with the lowest first edge (in the order of the parts, then the
-/// edges), and for it the lowest second edge. An R-tree of the edges' boxes: each edge is
-/// compared with the edges whose boxes meet its own.
+/// edges), and for it the lowest second edge.
+///
+/// Consecutive edges are grouped into chains of [`CROSSING_CHAIN_EDGES`], and the chains'
+/// boxes bulk-loaded into an R-tree: each chain is compared with the chains whose boxes
+/// meet its own, edge by edge where the edges' boxes meet (two segments that share a point
+/// have boxes that share it). `O(n log n)` for parts whose edges are short beside them (a
+/// coastline); a chain's crossings are all found before the next chain's, so the search
+/// stops at the first chain that has one.
 pub(crate) fn first_crossing(
     parts: &[&[Vec2]],
     closed: &[bool],
 ) -> Option<((usize, usize), (usize, usize))> {
-    let mut edges = Vec::new();
-    for (r, (v, &ring)) in parts.iter().zip(closed).enumerate() {
-        let n = v.len();
-        let count = if ring { n } else { n.saturating_sub(1) };
-        if ring && n < 2 {
-            continue;
+    let edge_count = |r: usize| {
+        let n = parts[r].len();
+        match (closed[r], n) {
+            (true, 0 | 1) => 0,
+            (true, _) => n,
+            (false, _) => n.saturating_sub(1),
         }
-        for k in 0..count {
-            edges.push(EdgeBox {
-                ring: r as u32,
-                edge: k as u32,
-                a: v[k],
-                b: v[(k + 1) % n],
+    };
+    let edge = |r: usize, k: usize| {
+        let v = parts[r];
+        let next = if k + 1 == v.len() { 0 } else { k + 1 };
+        (v[k], v[next])
+    };
+    let mut chains = Vec::new();
+    for r in 0..parts.len() {
+        let count = edge_count(r);
+        for start in (0..count).step_by(CROSSING_CHAIN_EDGES) {
+            let len = CROSSING_CHAIN_EDGES.min(count - start);
+            let (mut lo, mut hi) = (parts[r][start], parts[r][start]);
+            for k in start..start + len {
+                let b = edge(r, k).1;
+                lo = Vec2::new(lo.x.min(b.x), lo.y.min(b.y));
+                hi = Vec2::new(hi.x.max(b.x), hi.y.max(b.y));
+            }
+            chains.push(Chain {
+                part: r as u32,
+                start: start as u32,
+                len: len as u32,
+                id: chains.len() as u32,
+                lo,
+                hi,
             });
         }
     }
-    let adjacent = |e: &EdgeBox, f: &EdgeBox| {
-        if e.ring != f.ring {
-            return false;
-        }
-        let n = parts[e.ring as usize].len() as u32;
-        let (i, j) = (e.edge, f.edge);
-        if closed[e.ring as usize] {
+    let adjacent = |r: usize, i: usize, j: usize| {
+        let n = parts[r].len();
+        if closed[r] {
             (i + 1) % n == j || (j + 1) % n == i
         } else {
             i + 1 == j || j + 1 == i
         }
     };
-    let tree = rstar::RTree::bulk_load(edges.clone());
-    let key = |e: &EdgeBox| (e.ring, e.edge);
-    let mut best: Option<(EdgeBox, EdgeBox)> = None;
-    for e in &edges {
-        if best.is_some_and(|(b, _)| key(&b) < key(e)) {
-            break;
+    let tree = rstar::RTree::bulk_load(chains.clone());
+    // The edges of the chain met, with their boxes (computed once per pair of chains).
+    let mut theirs: Vec<(usize, Vec2, Vec2, Vec2, Vec2)> = Vec::with_capacity(CROSSING_CHAIN_EDGES);
+    for c in &chains {
+        let mut best: Option<((usize, usize), (usize, usize))> = None;
+        let r = c.part as usize;
+        let envelope = rstar::RTreeObject::envelope(c);
+        for d in tree.locate_in_envelope_intersecting(&envelope) {
+            if d.id < c.id {
+                continue;
+            }
+            let s = d.part as usize;
+            theirs.clear();
+            for l in d.start as usize..(d.start + d.len) as usize {
+                let (a, b) = edge(s, l);
+                let (lo, hi) = (
+                    Vec2::new(a.x.min(b.x), a.y.min(b.y)),
+                    Vec2::new(a.x.max(b.x), a.y.max(b.y)),
+                );
+                if boxes_meet(lo, hi, c.lo, c.hi) {
+                    theirs.push((l, a, b, lo, hi));
+                }
+            }
+            for k in c.start as usize..(c.start + c.len) as usize {
+                let (a, b) = edge(r, k);
+                let (lo, hi) = (
+                    Vec2::new(a.x.min(b.x), a.y.min(b.y)),
+                    Vec2::new(a.x.max(b.x), a.y.max(b.y)),
+                );
+                if !boxes_meet(lo, hi, d.lo, d.hi) {
+                    continue;
+                }
+                for &(l, fa, fb, flo, fhi) in &theirs {
+                    // Each pair once, the lower edge first; in one chain, later edges only.
+                    if (s == r && (l <= k || adjacent(r, k, l))) || !boxes_meet(lo, hi, flo, fhi) {
+                        continue;
+                    }
+                    let pair = ((r, k), (s, l));
+                    if best.is_some_and(|b| b <= pair) {
+                        continue;
+                    }
+                    if crate::geometry::segments_intersect(a, b, fa, fb) {
+                        best = Some(pair);
+                    }
+                }
+            }
         }
-        for f in tree.locate_in_envelope_intersecting(&rstar::RTreeObject::envelope(e)) {
-            if key(f) <= key(e) || adjacent(e, f) {
-                continue;
-            }
-            if best.is_some_and(|(_, g)| key(&g) <= key(f)) {
-                continue;
-            }
-            if crate::geometry::segments_intersect(e.a, e.b, f.a, f.b) {
-                best = Some((*e, *f));
-            }
+        // Every pair whose lower edge is in this chain was compared: a crossing found here
+        // comes before any whose lower edge is in a later chain.
+        if best.is_some() {
+            return best;
         }
     }
-    best.map(|(e, f)| {
-        (
-            (e.ring as usize, e.edge as usize),
-            (f.ring as usize, f.edge as usize),
-        )
-    })
+    None
 }
 
 /// The edges of an open ring, the closing edge included.
@@ -723,5 +840,116 @@ mod tests {
         crossing.sort_unstable();
         // Written edges 0 ((0,0)-(2,2)) and 3 ((2,0)-(0,2)) cross at (1, 1).
         assert_eq!(crossing, [0, 3]);
+    }
+
+    /// The first crossing by comparing every pair of edges, in the order
+    /// [`first_crossing`] promises: `O(n²)`, the oracle.
+    fn brute_first_crossing(
+        parts: &[&[Vec2]],
+        closed: &[bool],
+    ) -> Option<((usize, usize), (usize, usize))> {
+        let edges: Vec<(usize, usize, Vec2, Vec2)> = parts
+            .iter()
+            .zip(closed)
+            .enumerate()
+            .flat_map(|(r, (v, &ring))| {
+                let n = v.len();
+                let count = match (ring, n) {
+                    (true, 0 | 1) => 0,
+                    (true, _) => n,
+                    (false, _) => n.saturating_sub(1),
+                };
+                (0..count).map(move |k| (r, k, v[k], v[(k + 1) % n]))
+            })
+            .collect();
+        for (i, &(r, k, a, b)) in edges.iter().enumerate() {
+            for &(s, l, c, d) in &edges[i + 1..] {
+                let n = parts[r].len();
+                let adjacent = r == s
+                    && if closed[r] {
+                        (k + 1) % n == l || (l + 1) % n == k
+                    } else {
+                        k + 1 == l
+                    };
+                if !adjacent && crate::geometry::segments_intersect(a, b, c, d) {
+                    return Some(((r, k), (s, l)));
+                }
+            }
+        }
+        None
+    }
+
+    #[test]
+    fn first_crossing_matches_a_comparison_of_every_pair_of_edges() {
+        // Random rings and polylines on a small integer grid (touching, collinear and
+        // repeated points are common) and star-shaped rings (simple, the coast-like case,
+        // with a vertex sometimes pushed across), with more edges than a chain holds.
+        let mut seed = 0x5eed_u64;
+        let mut rnd = |m: u64| {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            seed % m
+        };
+        let (mut crossing, mut simple) = (0, 0);
+        for case in 0..3000 {
+            let part_count = 1 + rnd(3) as usize;
+            let mut owned: Vec<Vec<Vec2>> = Vec::new();
+            let mut closed = Vec::new();
+            for _ in 0..part_count {
+                let n = rnd(40) as usize;
+                let v: Vec<Vec2> = if case % 2 == 0 {
+                    let grid = 3 + rnd(30);
+                    (0..n)
+                        .map(|_| Vec2::new(rnd(grid) as f64, rnd(grid) as f64))
+                        .collect()
+                } else {
+                    let (cx, cy) = (rnd(20) as f64, rnd(20) as f64);
+                    let mut v: Vec<Vec2> = (0..n)
+                        .map(|k| {
+                            let t = std::f64::consts::TAU * k as f64 / n as f64;
+                            let r = 5.0 + rnd(100) as f64 / 50.0;
+                            Vec2::new(cx + r * t.cos(), cy + r * t.sin())
+                        })
+                        .collect();
+                    if n > 3 && rnd(4) == 0 {
+                        let k = rnd(n as u64) as usize;
+                        v[k] = Vec2::new(cx, cy) - (v[k] - Vec2::new(cx, cy)) * 0.5;
+                    }
+                    v
+                };
+                owned.push(v);
+                closed.push(rnd(4) != 0);
+            }
+            let parts: Vec<&[Vec2]> = owned.iter().map(|v| v.as_slice()).collect();
+            let want = brute_first_crossing(&parts, &closed);
+            assert_eq!(
+                first_crossing(&parts, &closed),
+                want,
+                "case {case}: {owned:?}"
+            );
+            if want.is_some() {
+                crossing += 1;
+            } else {
+                simple += 1;
+            }
+        }
+        // Both answers are exercised, often.
+        assert!(crossing > 1000 && simple > 500, "{crossing} {simple}");
+    }
+
+    #[test]
+    fn the_crossing_searches_are_remembered_and_not_part_of_equality() {
+        let ring = v(&[(0.0, 0.0), (4.0, 0.0), (4.0, 4.0), (0.0, 4.0)]);
+        let hole = v(&[(1.0, 1.0), (5.0, 1.0), (2.0, 2.0)]);
+        let searched = Polygon::with_holes(ring.clone(), vec![hole.clone()]);
+        // The hole's edge (1,1)-(5,1) crosses the outer ring's edge from (4,0) to (4,4).
+        assert_eq!(searched.rings_crossing(), Some(((0, 1), (1, 0))));
+        assert_eq!(searched.rings_crossing(), Some(((0, 1), (1, 0))));
+        assert_eq!(searched.self_intersection(), None);
+        let fresh = Polygon::with_holes(ring, vec![hole]);
+        assert_eq!(searched, fresh);
+        assert_eq!(format!("{searched:?}"), format!("{fresh:?}"));
+        assert_eq!(fresh.clone().rings_crossing(), searched.rings_crossing());
     }
 }
