@@ -539,6 +539,38 @@ impl<'a> ObstacleIndex<'a> {
         best
     }
 
+    /// As [`ObstacleIndex::segment_nearest_below`] (the same clearance; of obstacles
+    /// equally near, any one), found by a walk of the tree nearest branch first that does
+    /// not enter a branch whose box is farther from the segment's box than the nearest
+    /// primitive so far: `O(log n)` primitives however far the bound reaches, where a query
+    /// of the box grown by the bound lists every edge of a coast within it (a route 13 Nm
+    /// off a coast of 10⁶ vertices: 10⁵ edges per segment).
+    pub fn segment_nearest_walk(&self, a: Vec2, b: Vec2, bound_nm: f64) -> Option<ClearanceTo> {
+        if let Some(i) = self.containing(a).or_else(|| self.containing(b)) {
+            return Some(ClearanceTo {
+                clearance_nm: 0.0,
+                obstacle: i,
+            });
+        }
+        let mut walk = SegmentWalk {
+            a,
+            b,
+            lo: Vec2::new(a.x.min(b.x), a.y.min(b.y)),
+            hi: Vec2::new(a.x.max(b.x), a.y.max(b.y)),
+            // Box distances are exact to rounding and a segment's distance is computed to
+            // a few ulps of the coordinates: a branch is left out only when farther than
+            // that.
+            slack: 1e-12 * (1.0 + a.norm().max(b.norm())),
+            best: bound_nm,
+            found: None,
+        };
+        walk.visit(self.primitives.root());
+        walk.found.map(|obstacle| ClearanceTo {
+            clearance_nm: walk.best,
+            obstacle,
+        })
+    }
+
     /// Number of primitives (circles plus polygon edges).
     pub fn len(&self) -> usize {
         self.primitives.size()
@@ -547,6 +579,60 @@ impl<'a> ObstacleIndex<'a> {
     /// True when there are no obstacles.
     pub fn is_empty(&self) -> bool {
         self.primitives.size() == 0
+    }
+}
+
+/// The walk of [`ObstacleIndex::segment_nearest_walk`].
+struct SegmentWalk {
+    a: Vec2,
+    b: Vec2,
+    /// The segment's box.
+    lo: Vec2,
+    hi: Vec2,
+    slack: f64,
+    /// The nearest clearance so far (at first the bound), and whose.
+    best: f64,
+    found: Option<usize>,
+}
+
+impl SegmentWalk {
+    /// The distance from the segment's box to `e`: no point of the segment is nearer.
+    fn box_distance(&self, e: &AABB<[f64; 2]>) -> f64 {
+        let (lo, hi) = (e.lower(), e.upper());
+        let dx = (lo[0] - self.hi.x).max(self.lo.x - hi[0]).max(0.0);
+        let dy = (lo[1] - self.hi.y).max(self.lo.y - hi[1]).max(0.0);
+        dx.hypot(dy)
+    }
+
+    fn visit(&mut self, node: &ParentNode<Primitive>) {
+        // Nearest children first, so that the bound falls quickly.
+        let mut order: Vec<(f64, &RTreeNode<Primitive>)> = node
+            .children()
+            .iter()
+            .map(|c| {
+                let d = match c {
+                    RTreeNode::Leaf(p) => self.box_distance(&p.envelope()),
+                    RTreeNode::Parent(inner) => self.box_distance(&inner.envelope()),
+                };
+                (d, c)
+            })
+            .collect();
+        order.sort_unstable_by(|x, y| x.0.total_cmp(&y.0));
+        for (d, child) in order {
+            if d - self.slack >= self.best {
+                break;
+            }
+            match child {
+                RTreeNode::Leaf(prim) => {
+                    let c = prim.segment_clearance_nm(self.a, self.b);
+                    if c < self.best {
+                        self.best = c;
+                        self.found = Some(prim.obstacle);
+                    }
+                }
+                RTreeNode::Parent(inner) => self.visit(inner),
+            }
+        }
     }
 }
 
@@ -687,6 +773,19 @@ mod tests {
             assert!((brute_seg - above).abs() < 1e-12);
             if brute_seg > 0.01 {
                 assert_eq!(index.segment_nearest_below(a, b, brute_seg - 0.01), None);
+            }
+            // The walk gives the same clearance, bounded or not.
+            for bound in [f64::INFINITY, brute_seg + 0.5] {
+                let walked = index.segment_nearest_walk(a, b, bound).unwrap();
+                assert!(
+                    (brute_seg - walked.clearance_nm).abs() < 1e-12,
+                    "walk {a:?}-{b:?}"
+                );
+                let o = &obstacles[walked.obstacle];
+                assert!((o.segment_clearance_nm(a, b) - brute_seg).abs() < 1e-12);
+            }
+            if brute_seg > 0.01 {
+                assert_eq!(index.segment_nearest_walk(a, b, brute_seg - 0.01), None);
             }
             // primitives_near finds every obstacle within 1.5 Nm.
             let mut near = Vec::new();

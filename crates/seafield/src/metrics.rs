@@ -67,7 +67,7 @@ pub fn evaluate_with(points: &[TrajectoryPoint], index: &ObstacleIndex<'_>) -> R
         let bound = min_clearance.map_or(f64::INFINITY, |m| m.clearance_nm);
         consider(
             &mut min_clearance,
-            index.segment_nearest_below(w[0], w[1], bound),
+            index.segment_nearest_walk(w[0], w[1], bound),
             i,
         );
     }
