@@ -1,14 +1,15 @@
 //! Charts at scale: synthetic coasts of 10 to 10⁶ vertices (one fractal-ish island, or
 //! many small islands). `cargo bench -p seafield --bench chart_scale`.
 //!
-//! - `load/*`: validation and the obstacle index (`Planner::new`).
+//! - `load/*`: validation and the obstacle index (`Planner::new`), of polygons never
+//!   validated before.
 //! - `route/*`: the same, plus a route planned past the coast.
 //! - `step/*`: 50 steps sailed 1.5 Nm off the coast, against the same 50 steps in open sea.
 
 use std::f64::consts::TAU;
 use std::hint::black_box;
 
-use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
+use criterion::{BatchSize, BenchmarkId, Criterion, criterion_group, criterion_main};
 use seafield::index::ObstacleIndex;
 use seafield::{Goal, Obstacle, Planner, PlannerConfig, Polygon, Scenario, Ship, Vec2};
 
@@ -80,6 +81,18 @@ fn scenario(obstacles: Vec<Obstacle>, start: Vec2, course: f64, goal: Vec2) -> S
     }
 }
 
+/// `s` with its polygons made again from their vertices, so that nothing computed of them
+/// (their crossing searches) is carried over.
+fn fresh(s: &Scenario) -> Scenario {
+    let mut s = s.clone();
+    for o in &mut s.obstacles {
+        if let Obstacle::Polygon(p) = o {
+            *p = Polygon::new(p.vertices().to_vec());
+        }
+    }
+    s
+}
+
 /// The point of the island's coast nearest due south of its centre, and `off` Nm south
 /// of it (through the index: a scan of a million-vertex ring per probe would make the
 /// set-up cost minutes).
@@ -112,8 +125,17 @@ fn bench(c: &mut Criterion) {
                 Vec2::new(0.0, 140.0),
             );
             let name = if many { "islands" } else { "island" };
+            // A fresh copy of the polygons each time: a polygon remembers its crossing
+            // search, and a load is the first one.
             load.bench_with_input(BenchmarkId::new(name, n), &s, |b, s| {
-                b.iter(|| black_box(Planner::new(s).unwrap()))
+                b.iter_batched(
+                    || fresh(s),
+                    |s| {
+                        black_box(Planner::new(&s).unwrap());
+                        s
+                    },
+                    BatchSize::PerIteration,
+                )
             });
         }
     }
