@@ -610,8 +610,9 @@ impl SegmentWalk {
             .children()
             .iter()
             .map(|c| {
+                // A leaf is measured exactly when reached: at most a node's few children.
                 let d = match c {
-                    RTreeNode::Leaf(p) => self.box_distance(&p.envelope()),
+                    RTreeNode::Leaf(_) => 0.0,
                     RTreeNode::Parent(inner) => self.box_distance(&inner.envelope()),
                 };
                 (d, c)

@@ -283,11 +283,11 @@ pub(crate) fn first_crossing(
         (v[k], v[next])
     };
     let mut chains = Vec::new();
-    for r in 0..parts.len() {
+    for (r, v) in parts.iter().enumerate() {
         let count = edge_count(r);
         for start in (0..count).step_by(CROSSING_CHAIN_EDGES) {
             let len = CROSSING_CHAIN_EDGES.min(count - start);
-            let (mut lo, mut hi) = (parts[r][start], parts[r][start]);
+            let (mut lo, mut hi) = (v[start], v[start]);
             for k in start..start + len {
                 let b = edge(r, k).1;
                 lo = Vec2::new(lo.x.min(b.x), lo.y.min(b.y));
