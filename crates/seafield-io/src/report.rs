@@ -222,8 +222,12 @@ pub const PROJECTION: &str = "azimuthal-equidistant-wgs84";
 /// # Errors
 /// Any error of the writer.
 pub fn write_report<W: Write>(mut writer: W, report: &Report) -> io::Result<()> {
-    serde_json::to_writer_pretty(&mut writer, report)?;
-    writer.write_all(b"\n")?;
+    // Into memory first, then one write: serde_json writes a report of 9 000 points in
+    // some 200 000 small pieces, each a call through `writer` (often a `&mut dyn Write`),
+    // which cost more than the formatting itself.
+    let mut buf = serde_json::to_vec_pretty(report)?;
+    buf.push(b'\n');
+    writer.write_all(&buf)?;
     writer.flush()
 }
 

@@ -374,7 +374,7 @@ impl Guide {
         }
         for level in 0..LEVELS {
             let lv = self.levels[level].get_or_init(|| Level::build(self, level));
-            let found = self.search(lv, start, goal, &mut stats);
+            let found = self.search(lv, start, goal, f64::INFINITY, &mut stats);
             if let Some(points) = found {
                 stats.level = Some(level);
                 return (GuidePath::Path(self.smooth(points)), stats);
@@ -388,6 +388,32 @@ impl Guide {
             }),
             stats,
         )
+    }
+
+    /// The shortest safe path from `start` to `goal` when it is at most `bound_nm` long:
+    /// what [`Guide::path`] answers then (up to ties between paths of the same length),
+    /// found by a search that never looks at a node farther than `bound_nm` by way of it
+    /// (a node `q` with `|start − q| + |q − goal| > bound_nm`). `None` when the coarsest
+    /// graph has no path that short: that proves nothing (the path may be longer, or need a
+    /// finer graph), and the caller asks [`Guide::path`].
+    ///
+    /// A search of a long open corridor otherwise looks down each node's wedge to the
+    /// far end: 115 000 instructions per expansion on a 300 Nm route past 3 000 circles.
+    pub fn path_within_length(&self, start: Vec2, goal: Vec2, bound_nm: f64) -> Option<Vec<Vec2>> {
+        if self.invalid.is_some() || !start.is_finite() || !goal.is_finite() {
+            return None;
+        }
+        if self.clearance_at(start) < self.check || self.clearance_at(goal) < self.check {
+            return None;
+        }
+        if self.segment_clear(start, goal) {
+            return Some(vec![start, goal]);
+        }
+        let lv = self.levels[0].get_or_init(|| Level::build(self, 0));
+        let points = self.search(lv, start, goal, bound_nm, &mut GuideStats::default())?;
+        let points = self.smooth(points);
+        let length: f64 = points.windows(2).map(|w| w[0].distance(w[1])).sum();
+        (length <= bound_nm).then_some(points)
     }
 
     /// Clearance of point `p` from the nearest obstacle, Nm (0 inside).
@@ -471,6 +497,7 @@ impl Guide {
         level: &Level,
         start: Vec2,
         goal: Vec2,
+        limit_nm: f64,
         stats: &mut GuideStats,
     ) -> Option<Vec<Vec2>> {
         let depth = |p: Vec2| 2.0 * (self.check + level.max_excess - self.clearance_at(p)).max(0.0);
@@ -488,6 +515,12 @@ impl Guide {
             eps: 1e-12 * scale,
             start_depth: depth(start),
             goal_depth: depth(goal),
+            // Costs are rounded up by under a micro-Nm per edge: the limit allows for it.
+            limit: if limit_nm.is_finite() {
+                ((limit_nm + 1e-9 * scale) * MICRO).ceil() as u64 + 1024
+            } else {
+                u64::MAX
+            },
         };
         let ids = 2 + 2 * level.nodes.len();
         let mut st = SearchState {

@@ -29,6 +29,9 @@ pub(super) struct Search<'g> {
     pub(super) eps: f64,
     pub(super) start_depth: f64,
     pub(super) goal_depth: f64,
+    /// No state whose cost plus heuristic exceeds this is queued, micro-Nm (`u64::MAX`:
+    /// no limit): a search for a path no longer than a known bound.
+    pub(super) limit: u64,
 }
 
 pub(super) struct SearchState {
@@ -71,10 +74,21 @@ impl Search<'_> {
             return;
         }
         let cost = edge_cost(p, self.pos(to));
-        if g.saturating_add(cost) >= st.g_conf[to as usize] {
+        let g_to = g.saturating_add(cost);
+        if g_to >= st.g_conf[to as usize] || g_to.saturating_add(self.heuristic(to)) > self.limit {
             return;
         }
         out.push((St::Via(from, to), cost));
+    }
+
+    /// What is left of the limit after cost `g`, Nm, to reach the goal by way of a node:
+    /// nodes `q` with `|p − q| + |q − goal|` above it cannot be on a path within it.
+    fn budget_nm(&self, g: u64) -> f64 {
+        if self.limit == u64::MAX {
+            f64::INFINITY
+        } else {
+            self.limit.saturating_sub(g) as f64 / MICRO + self.eps
+        }
     }
 
     /// Expands a point state: the candidate edges that obey the tangent rule and are not
@@ -90,6 +104,14 @@ impl Search<'_> {
         let nodes = &self.level.nodes;
         let groups = &self.level.groups;
         let p = self.pos(id);
+        let budget = self.budget_nm(g);
+        // No vertex of a group is nearer to `p` (or the goal) than its centre less `rho`.
+        let beyond = |grp: &Group| {
+            budget.is_finite()
+                && norm(grp.center - p) + norm(grp.center - self.goal)
+                    - 2.0 * grp.rho * (1.0 + 1e-9)
+                    > budget
+        };
         let mut cands = std::mem::take(&mut st.cands);
         let mut near = std::mem::take(&mut st.groups);
         let mut shadow = std::mem::take(&mut st.shadow);
@@ -105,7 +127,7 @@ impl Search<'_> {
             for &gi in &near {
                 let grp = &groups[gi as usize];
                 let d = (norm(grp.center - p) - grp.rho).max(1e-300);
-                if d > shadow.max {
+                if d > shadow.max || beyond(grp) {
                     continue;
                 }
                 self.level
@@ -152,6 +174,7 @@ impl Search<'_> {
                     hi,
                     r_min,
                     r_max,
+                    ellipse: budget.is_finite().then_some((self.goal, budget)),
                 };
                 let from = near.len();
                 near.extend(
@@ -178,7 +201,7 @@ impl Search<'_> {
             }
             for &gi in &near {
                 let grp = &groups[gi as usize];
-                if norm(grp.center - p) - grp.rho > shadow.max {
+                if norm(grp.center - p) - grp.rho > shadow.max || beyond(grp) {
                     continue;
                 }
                 self.level.candidates(grp, p, 0.0, &mut cands);

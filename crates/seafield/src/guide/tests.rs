@@ -65,6 +65,7 @@ fn wedge_and_box_helpers() {
         hi,
         r_min: 0.0,
         r_max: f64::INFINITY,
+        ellipse: None,
     };
     assert!(w.hits(&AABB::from_corners([5.0, 1.0], [6.0, 2.0]), true));
     assert!(!w.hits(&AABB::from_corners([-6.0, 1.0], [-5.0, 2.0]), true));
@@ -75,6 +76,7 @@ fn wedge_and_box_helpers() {
         hi,
         r_min: 3.0,
         r_max: 5.5,
+        ellipse: None,
     };
     assert!(band.hits(&AABB::from_corners([5.0, 1.0], [6.0, 2.0]), true));
     assert!(!band.hits(&AABB::from_corners([2.0, 0.5], [6.0, 2.0]), true));
@@ -681,4 +683,47 @@ fn a_dense_island_has_pairs_in_proportion_to_its_edges() {
         let (p, _) = solve(&obs, Vec2::new(-15.0, 0.0), Vec2::new(15.0, 0.0), 1.0);
         assert!(p.len() > 2);
     }
+}
+
+/// A search bounded by a length finds the unbounded search's path when that is within
+/// the bound, and nothing when it is not.
+#[test]
+fn a_search_within_a_length_finds_the_same_path_or_none() {
+    // A row of circles across the straight line, and clutter well off it.
+    let mut obstacles: Vec<Obstacle> = (0..8)
+        .map(|k| {
+            circle(
+                if k % 2 == 0 { 0.4 } else { -0.4 },
+                4.0 + 4.0 * k as f64,
+                0.3,
+            )
+        })
+        .collect();
+    for k in 0..40 {
+        let side = if k % 2 == 0 { 1.0 } else { -1.0 };
+        obstacles.push(circle(side * (6.0 + (k % 5) as f64), 1.0 + k as f64, 0.4));
+    }
+    let (s, g) = (Vec2::ZERO, Vec2::new(0.0, 40.0));
+    let guide = Guide::new(&obstacles, 1.0);
+    let (whole, _) = solve(&obstacles, s, g, 1.0);
+    let l = length(&whole);
+    assert!(l > 40.5 && l < 44.0, "{l}");
+    let bounded = guide
+        .path_within_length(s, g, l + 1e-6)
+        .expect("within its own length");
+    assert_safe(&obstacles, &bounded, 1.0);
+    assert!(
+        (length(&bounded) - l).abs() < 1e-9,
+        "{} vs {l}",
+        length(&bounded)
+    );
+    assert!(guide.path_within_length(s, g, l - 1e-3).is_none());
+    // The straight line when it is clear, and nothing from an end too close.
+    let open = Guide::new(&obstacles[8..], 1.0);
+    assert_eq!(open.path_within_length(s, g, 40.0), Some(vec![s, g]));
+    assert!(
+        guide
+            .path_within_length(Vec2::new(0.4, 4.0), g, 100.0)
+            .is_none()
+    );
 }

@@ -104,6 +104,9 @@ pub(super) struct WedgeNear {
     pub(super) hi: Vec2,
     pub(super) r_min: f64,
     pub(super) r_max: f64,
+    /// `(goal, budget)`: only boxes whose nearest distances to the apex and to the goal
+    /// add up to at most the budget, Nm (a search for a path within a known length).
+    pub(super) ellipse: Option<(Vec2, f64)>,
 }
 
 impl WedgeNear {
@@ -145,6 +148,12 @@ impl WedgeNear {
             })
         {
             return false;
+        }
+        if let Some((goal, budget)) = self.ellipse {
+            let (gl, gh) = (Vec2::new(l[0], l[1]) - goal, Vec2::new(h[0], h[1]) - goal);
+            if near2.sqrt() + self.box_distances(gl, gh).0.sqrt() > budget {
+                return false;
+            }
         }
         let corners = [bl, Vec2::new(bh.x, bl.y), bh, Vec2::new(bl.x, bh.y)];
         let far = bl.x.abs().max(bh.x.abs()) + bl.y.abs().max(bh.y.abs());

@@ -284,28 +284,63 @@ impl<'a> Planner<'a> {
     /// A reached plan bounds the search: the route is a safe path of length L (plus what is
     /// left to the goal), so the shortest safe path is no longer and lies inside the ellipse
     /// of the points whose distances to the start and the goal add up to at most L. Only
-    /// the obstacles that come near that ellipse are given to the guide (a long route past
-    /// thousands of obstacles needs a few of them), with 5 % to spare for the guide's
-    /// polygons, which are a little longer than the true shortest path.
+    /// the obstacles that come near such an ellipse are given to the guide (a long route
+    /// past thousands of obstacles needs a few of them): see [`Planner::corridor_path`].
     pub fn fill_guide(&self, plan: &mut Plan) {
         if plan.guide.is_some() {
             return;
         }
-        let (s, g) = (self.scenario.ship.position, self.target);
+        let g = self.target;
         let corridor = plan.outcome.is_reached().then(|| {
             let length = crate::metrics::length_to_goal_nm(&plan.points, g);
-            self.corridor_obstacles(1.05 * length + 2.0 * self.safety_nm())
+            self.corridor_path(length)
         });
         let path = match corridor.flatten() {
-            Some(near) => match self.guides(&near).path_within(s, g, Prefer::Narrow).0 {
-                GuidePath::Path(p) => GuidePath::Path(p),
-                // Not possible for a reached plan; the whole guide answers then.
-                GuidePath::Unreachable { .. } => self.shortest_safe_path(),
-            },
+            Some(p) => GuidePath::Path(p),
             None => self.shortest_safe_path(),
         };
         if let GuidePath::Path(p) = path {
             plan.guide = Some(p);
+        }
+    }
+
+    /// The shortest safe path from the start to the target among the obstacles near an
+    /// ellipse of foci start and target, for a route of `route_nm` that reached: `None`
+    /// when no corridor gives it (then the whole guide must answer).
+    ///
+    /// A path of length at most B found among the obstacles near the ellipse of sum B
+    /// lies inside that ellipse, so it keeps clear of the obstacles left out as well, and
+    /// none shorter passes through them: it is the whole guide's answer. The search is
+    /// bounded by B too ([`Guide::path_within_length`]): it never looks beyond the ellipse.
+    /// No path within B proves nothing, and the next, wider corridor is tried. The first
+    /// ellipse takes a quarter of the route's excess over the straight line (most routes
+    /// are within a few per cent of their shortest safe paths, and the ellipse's width
+    /// grows with the square root of the excess: a 300 Nm route past a field of clutter
+    /// needs the obstacles within 10 Nm of the track, not all within 48); the second,
+    /// the route's length with 5 % to spare for the guide's polygons, which are a little
+    /// longer than the true shortest path. Last, an unbounded search among the second's
+    /// obstacles (a path that needs a finer graph than the coarsest).
+    fn corridor_path(&self, route_nm: f64) -> Option<Vec<Vec2>> {
+        let (s, g) = (self.scenario.ship.position, self.target);
+        let straight = s.distance(g);
+        let bounds = [
+            straight + 0.25 * (route_nm - straight).max(0.0),
+            1.05 * route_nm + 2.0 * self.safety_nm(),
+        ];
+        let length = |p: &[Vec2]| -> f64 { p.windows(2).map(|w| w[0].distance(w[1])).sum() };
+        let mut near = Vec::new();
+        for bound in bounds {
+            near = self.corridor_obstacles(bound)?;
+            // The whole guide's narrow answer comes from the safety distance's level
+            // whenever that has a path (see `Guides::path_within`).
+            let guide = Guide::new(&near, self.safety_nm());
+            if let Some(p) = guide.path_within_length(s, g, bound) {
+                return Some(p);
+            }
+        }
+        match self.guides(&near).path_within(s, g, Prefer::Narrow).0 {
+            GuidePath::Path(p) if length(&p) <= bounds[1] => Some(p),
+            _ => None,
         }
     }
 
