@@ -136,7 +136,7 @@ impl Search<'_> {
                     let node = &nodes[w as usize];
                     let u = node.pos - p;
                     let len = norm(u);
-                    if len == 0.0 || shadow.hidden(shadow.angle(u), len) {
+                    if len == 0.0 || shadow.hides(u, len) {
                         continue;
                     }
                     let theta = widening(len, self.start_depth);
@@ -209,10 +209,7 @@ impl Search<'_> {
                     let node = &nodes[w as usize];
                     let u = node.pos - p;
                     let len = norm(u);
-                    if len == 0.0
-                        || !in_wedge(u, lo, hi, len, self.eps)
-                        || shadow.hidden(shadow.angle(u), len)
-                    {
+                    if len == 0.0 || !in_wedge(u, lo, hi, len, self.eps) || shadow.hides(u, len) {
                         continue;
                     }
                     for arrive_cw in [false, true] {

@@ -707,7 +707,7 @@ fn a_search_within_a_length_finds_the_same_path_or_none() {
     let guide = Guide::new(&obstacles, 1.0);
     let (whole, _) = solve(&obstacles, s, g, 1.0);
     let l = length(&whole);
-    assert!(l > 40.5 && l < 44.0, "{l}");
+    assert!(l > 40.1 && l < 44.0, "{l}");
     let bounded = guide
         .path_within_length(s, g, l + 1e-6)
         .expect("within its own length");

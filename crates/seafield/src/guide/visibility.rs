@@ -269,6 +269,8 @@ pub(super) struct Shadow {
     pub(super) horizon: Vec<f64>,
     /// Largest horizon: nothing farther is visible.
     pub(super) max: f64,
+    /// Smallest horizon: nothing nearer is hidden.
+    pub(super) min: f64,
 }
 
 impl Shadow {
@@ -279,6 +281,7 @@ impl Shadow {
         self.horizon.clear();
         self.horizon.resize(bins, f64::INFINITY);
         self.max = f64::INFINITY;
+        self.min = f64::INFINITY;
     }
 
     /// Angle of direction `u` from `lo`, counter-clockwise (in [0, 2π) for a full turn).
@@ -323,6 +326,13 @@ impl Shadow {
 
     pub(super) fn finish(&mut self) {
         self.max = self.horizon.iter().copied().fold(0.0, f64::max);
+        self.min = self.horizon.iter().copied().fold(f64::INFINITY, f64::min);
+    }
+
+    /// [`Shadow::hidden`] for direction `u`: no angle (an `atan2`) is needed for a point
+    /// nearer than every horizon, which most candidates in open water are.
+    pub(super) fn hides(&self, u: Vec2, len: f64) -> bool {
+        len > self.min && self.hidden(self.angle(u), len)
     }
 
     /// True when a point at angle `a` and distance `len` is surely hidden.
