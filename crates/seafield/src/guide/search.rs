@@ -75,7 +75,9 @@ impl Search<'_> {
         }
         let cost = edge_cost(p, self.pos(to));
         let g_to = g.saturating_add(cost);
-        if g_to >= st.g_conf[to as usize] || g_to.saturating_add(self.heuristic(to)) > self.limit {
+        if g_to >= st.g_conf[to as usize]
+            || (self.limit != u64::MAX && g_to.saturating_add(self.heuristic(to)) > self.limit)
+        {
             return;
         }
         out.push((St::Via(from, to), cost));

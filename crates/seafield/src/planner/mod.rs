@@ -328,17 +328,27 @@ impl<'a> Planner<'a> {
             1.05 * route_nm + 2.0 * self.safety_nm(),
         ];
         let length = |p: &[Vec2]| -> f64 { p.windows(2).map(|w| w[0].distance(w[1])).sum() };
-        let mut near = Vec::new();
-        for bound in bounds {
-            near = self.corridor_obstacles(bound)?;
-            // The whole guide's narrow answer comes from the safety distance's level
-            // whenever that has a path (see `Guides::path_within`).
-            let guide = Guide::new(&near, self.safety_nm());
-            if let Some(p) = guide.path_within_length(s, g, bound) {
+        let wide = self.corridor_obstacles(bounds[1])?;
+        // The narrower corridor only when it leaves obstacles out: else its search is the
+        // wider one's.
+        let narrow = self.corridor_obstacles(bounds[0])?;
+        if narrow.len() < wide.len() {
+            let guide = Guide::new(&narrow, self.safety_nm());
+            if let Some(p) = guide.path_within_length(s, g, bounds[0]) {
                 return Some(p);
             }
         }
-        match self.guides(&near).path_within(s, g, Prefer::Narrow).0 {
+        // The whole guide's narrow answer comes from the safety distance's level whenever
+        // that has a path (see `Guides::path_within`); the bounded search builds that
+        // level's graph, which the unbounded one after it reuses.
+        let guides = self.guides(&wide);
+        let k = usize::from(guides.levels.len() > 2);
+        let (c, level) = &guides.levels[k];
+        let at_safety = level.get_or_init(|| Guide::new(&guides.obstacles, *c));
+        if let Some(p) = at_safety.path_within_length(s, g, bounds[1]) {
+            return Some(p);
+        }
+        match guides.path_within(s, g, Prefer::Narrow).0 {
             GuidePath::Path(p) if length(&p) <= bounds[1] => Some(p),
             _ => None,
         }
