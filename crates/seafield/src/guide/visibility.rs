@@ -104,6 +104,9 @@ pub(super) struct WedgeNear {
     pub(super) hi: Vec2,
     pub(super) r_min: f64,
     pub(super) r_max: f64,
+    /// `(goal, budget)`: only boxes whose nearest distances to the apex and to the goal
+    /// add up to at most the budget, Nm (a search for a path within a known length).
+    pub(super) ellipse: Option<(Vec2, f64)>,
 }
 
 impl WedgeNear {
@@ -145,6 +148,12 @@ impl WedgeNear {
             })
         {
             return false;
+        }
+        if let Some((goal, budget)) = self.ellipse {
+            let (gl, gh) = (Vec2::new(l[0], l[1]) - goal, Vec2::new(h[0], h[1]) - goal);
+            if near2.sqrt() + self.box_distances(gl, gh).0.sqrt() > budget {
+                return false;
+            }
         }
         let corners = [bl, Vec2::new(bh.x, bl.y), bh, Vec2::new(bl.x, bh.y)];
         let far = bl.x.abs().max(bh.x.abs()) + bl.y.abs().max(bh.y.abs());
@@ -260,6 +269,8 @@ pub(super) struct Shadow {
     pub(super) horizon: Vec<f64>,
     /// Largest horizon: nothing farther is visible.
     pub(super) max: f64,
+    /// Smallest horizon: nothing nearer is hidden.
+    pub(super) min: f64,
 }
 
 impl Shadow {
@@ -270,6 +281,7 @@ impl Shadow {
         self.horizon.clear();
         self.horizon.resize(bins, f64::INFINITY);
         self.max = f64::INFINITY;
+        self.min = f64::INFINITY;
     }
 
     /// Angle of direction `u` from `lo`, counter-clockwise (in [0, 2π) for a full turn).
@@ -314,6 +326,13 @@ impl Shadow {
 
     pub(super) fn finish(&mut self) {
         self.max = self.horizon.iter().copied().fold(0.0, f64::max);
+        self.min = self.horizon.iter().copied().fold(f64::INFINITY, f64::min);
+    }
+
+    /// [`Shadow::hidden`] for direction `u`: no angle (an `atan2`) is needed for a point
+    /// nearer than every horizon, which most candidates in open water are.
+    pub(super) fn hides(&self, u: Vec2, len: f64) -> bool {
+        len > self.min && self.hidden(self.angle(u), len)
     }
 
     /// True when a point at angle `a` and distance `len` is surely hidden.
