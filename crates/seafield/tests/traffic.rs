@@ -338,6 +338,11 @@ fn generated_encounters_that_once_broke_the_distance_keep_it() {
         ("two-ship", 929935526794227673),
         ("two-ship+obstacles", 13108499432361523981),
         ("crossing-stand-on+obstacles", 17068902101159481018),
+        // Own ship at 5.1 kn overtaken by two ships at 17–20 kn, a third coming in at
+        // 17 kn from 19 Nm ahead: the threats were gathered over the horizon only, so the
+        // third joined them when the way out kept against the two ran into it (t = 660 s)
+        // and no other was left. They are gathered over the whole way out now.
+        ("three-ship+obstacles", 116),
     ] {
         let s = generated(category, seed);
         let p = plan(&s).expect("valid scenario");

@@ -73,20 +73,38 @@ impl Fan {
 
 impl Steps<'_, '_> {
     /// Gathers into the threat buffer the vessels that could come within their required
-    /// distance of own ship at `from`, at `t_s`, within the horizon; true when there is any.
+    /// distance of own ship at `from`, at `t_s`, over the time a way out from the next
+    /// state is followed ([`Steps::way_out_span_s`]); true when there is any.
     pub(super) fn gather_threats(&mut self, from: Vec2, t_s: f64) -> bool {
         let pl = self.planner;
         let s = pl.scenario;
-        let horizon = pl.options.traffic.way_out_horizon_s;
+        let span = self.way_out_span_s();
         let bound = pl.safety_nm() + pl.slack_nm;
         self.threats.clear();
         for (k, v) in pl.vessels.iter().enumerate() {
             let closing = s.ship.speed_kn + v.mover.velocity_kn.norm();
-            if v.clearance_at_nm(from, t_s) < bound + distance_nm(closing, horizon) {
+            if v.clearance_at_nm(from, t_s) < bound + distance_nm(closing, span) {
                 self.threats.push(k);
             }
         }
         !self.threats.is_empty()
+    }
+
+    /// How long after the present moment a way out from the next state may still be
+    /// followed against vessels, s: the step to that state, the largest turn of the fan,
+    /// the horizon counted from the end of that turn, and the last run to a safe state.
+    ///
+    /// The threats must be every vessel that could reach any part of it, not only those
+    /// that could within the horizon from now: a vessel left out would be gathered a few
+    /// steps on, when the way out the ship has been keeping may already run into it, with
+    /// no other left (a fast ship coming in from far ahead while faster ones overtake).
+    fn way_out_span_s(&self) -> f64 {
+        let pl = self.planner;
+        let tp = pl.options.traffic;
+        let dt = pl.scenario.planner.time_step_s;
+        let most = 180.0 + tp.way_out_fan_deg.clamp(1.0, 90.0);
+        let turn_s = pl.max_turn_deg.map_or(0.0, |m| (most / m).ceil() * dt);
+        dt + turn_s + tp.way_out_horizon_s + dt.max(60.0)
     }
 
     /// Whether a step to `to` on `course_deg` leaves own ship a way out from the vessels
