@@ -451,42 +451,6 @@ proptest! {
     }
 }
 
-/// A ship that gave way to one vessel (head-on) while standing on for another crossing
-/// from port turned back, once the first was past, to the course she had when the second
-/// encounter began: an alteration to port towards a ship on her port side while the two
-/// still closed (rule 17(c)). She keeps the course she has now, and resumes the route
-/// only once the range opens.
-#[test]
-fn a_stand_on_ship_keeps_her_present_course_after_giving_way_to_another() {
-    use seafield::traffic::compliance::Conflict;
-    let s = generated("two-ship", 36);
-    let p = planned(&s);
-    let e = &p.encounters[0];
-    assert_eq!(
-        e.encounter,
-        seafield::traffic::colregs::Encounter::CrossingStandOn
-    );
-    let Compliance::Breached(list) = &e.compliance else {
-        panic!("{e:?}");
-    };
-    // Only the alteration for vessels[1], which the report explains.
-    assert_eq!(
-        list,
-        &vec![Breach::StandOnAlteredEarly {
-            t_s: 30.0,
-            conflict: Some(Conflict::GivingWayTo(1)),
-        }]
-    );
-    assert!(e.compliance.explained());
-    // Every turn to port comes after the range to vessels[0] opens.
-    let turned_to_port = p.points.windows(2).find(|w| {
-        seafield::units::turn_deg(w[0].course_deg, w[1].course_deg)
-            < -seafield::traffic::compliance::TURN_STEP_DEG
-    });
-    let t_port = turned_to_port.expect("she turns back to her route")[0].t_s;
-    assert!(t_port >= e.tcpa_s - s.planner.time_step_s, "{t_port} s");
-}
-
 /// Standing on for two ships, own ship acts alone for one (rule 17(a)(ii)) before the
 /// other's trigger: for that one the alteration is early, and the report says which duty
 /// it answered.

@@ -379,17 +379,7 @@ impl Steps<'_, '_> {
             })
             .collect();
         if acting.is_empty() {
-            // An alteration for another ship just ended: a stand-on ship keeps the course
-            // she has now (rule 17(a)(i)), not the one she had when that encounter began;
-            // turning back to it would be an alteration, to port as often as not (17(c)).
-            if self.traffic.action.take().is_some() {
-                let course_deg = self.course_deg;
-                for t in &mut self.traffic.tracks {
-                    if let Phase::StandOn { course_deg: held } = &mut t.phase {
-                        *held = course_deg;
-                    }
-                }
-            }
+            self.traffic.action = None;
             return self.traffic.tracks.iter().find_map(|t| match t.phase {
                 Phase::StandOn { course_deg } => Some(course_deg),
                 _ => None,
