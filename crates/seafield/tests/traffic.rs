@@ -343,6 +343,9 @@ fn generated_encounters_that_once_broke_the_distance_keep_it() {
         // third joined them when the way out kept against the two ran into it (t = 660 s)
         // and no other was left. They are gathered over the whole way out now.
         ("three-ship+obstacles", 116),
+        // Holding the present course after an alteration for another ship (instead of
+        // the stand-on course of the onset) led this one to 0.015 Nm: kept as a guard.
+        ("two-ship+obstacles", 1617734294307959012),
     ] {
         let s = generated(category, seed);
         let p = plan(&s).expect("valid scenario");
