@@ -12,7 +12,9 @@ use rstar::{
     AABB, Envelope, ParentNode, PointDistance, RTree, RTreeNode, RTreeObject, SelectionFunction,
 };
 
-use crate::geometry::{Vec2, closest_on_segment, point_segment_distance, segment_segment_distance};
+use crate::geometry::{
+    Vec2, closest_on_segment, point_segment_distance, segment_meets_box, segment_segment_distance,
+};
 use crate::obstacle::{Nearest, Obstacle};
 
 /// The shape of one primitive.
@@ -201,30 +203,6 @@ fn segment_box_distance(a: Vec2, b: Vec2, envelope: &AABB<[f64; 2]>) -> f64 {
         .into_iter()
         .map(|c| point_segment_distance(c, a, b))
         .fold(ends, f64::min)
-}
-
-/// True when segment `a`–`b` meets the box `lo`–`hi` (Liang–Barsky clipping).
-fn segment_meets_box(a: Vec2, b: Vec2, lo: Vec2, hi: Vec2) -> bool {
-    let d = b - a;
-    let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
-    for (p, dp, l, h) in [(a.x, d.x, lo.x, hi.x), (a.y, d.y, lo.y, hi.y)] {
-        if dp == 0.0 {
-            if p < l || p > h {
-                return false;
-            }
-        } else {
-            let (mut ta, mut tb) = ((l - p) / dp, (h - p) / dp);
-            if ta > tb {
-                std::mem::swap(&mut ta, &mut tb);
-            }
-            t0 = t0.max(ta);
-            t1 = t1.min(tb);
-            if t0 > t1 {
-                return false;
-            }
-        }
-    }
-    true
 }
 
 /// Selects the primitives nearer than `clearance` to an annulus

@@ -82,13 +82,13 @@ fn wedge_and_box_helpers() {
     assert!(!band.hits(&AABB::from_corners([2.0, 0.5], [6.0, 2.0]), true));
     assert!(band.hits(&AABB::from_corners([2.0, 0.5], [6.0, 2.0]), false));
     assert!(!band.hits(&AABB::from_corners([6.0, 0.5], [7.0, 2.0]), false));
-    assert!(segment_hits_box(
+    assert!(crate::geometry::segment_meets_box(
         Vec2::ZERO,
         Vec2::new(4.0, 4.0),
         Vec2::new(1.0, 1.0),
         Vec2::new(2.0, 2.0)
     ));
-    assert!(!segment_hits_box(
+    assert!(!crate::geometry::segment_meets_box(
         Vec2::ZERO,
         Vec2::new(4.0, 0.0),
         Vec2::new(1.0, 1.0),

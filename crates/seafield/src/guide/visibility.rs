@@ -6,7 +6,7 @@ use std::f64::consts::{PI, TAU};
 use rstar::{AABB, RTreeObject, SelectionFunction};
 
 use super::*;
-use crate::geometry::{Vec2, closest_on_segment, segments_intersect};
+use crate::geometry::{Vec2, closest_on_segment, segment_meets_box, segments_intersect};
 use crate::index::{Primitive, Shape};
 
 /// Selects the primitives closer than `clearance` to segment `a`–`b`.
@@ -21,7 +21,7 @@ impl SegmentNear {
     pub(super) fn near_box(&self, env: &AABB<[f64; 2]>) -> bool {
         let grow = self.clearance + self.slack;
         let (lo, hi) = (env.lower(), env.upper());
-        segment_hits_box(
+        segment_meets_box(
             self.a,
             self.b,
             Vec2::new(lo[0] - grow, lo[1] - grow),
@@ -70,30 +70,6 @@ impl SelectionFunction<Primitive> for SegmentNear {
             leaf.segment_clearance_nm(self.a, self.b) < self.clearance
         }
     }
-}
-
-/// True when segment `a`–`b` meets the box `lo`–`hi` (Liang–Barsky clipping).
-pub(super) fn segment_hits_box(a: Vec2, b: Vec2, lo: Vec2, hi: Vec2) -> bool {
-    let d = b - a;
-    let (mut t0, mut t1) = (0.0_f64, 1.0_f64);
-    for (p, dp, l, h) in [(a.x, d.x, lo.x, hi.x), (a.y, d.y, lo.y, hi.y)] {
-        if dp == 0.0 {
-            if p < l || p > h {
-                return false;
-            }
-        } else {
-            let (mut ta, mut tb) = ((l - p) / dp, (h - p) / dp);
-            if ta > tb {
-                std::mem::swap(&mut ta, &mut tb);
-            }
-            t0 = t0.max(ta);
-            t1 = t1.min(tb);
-            if t0 > t1 {
-                return false;
-            }
-        }
-    }
-    true
 }
 
 /// Selects the vertex groups whose box meets the wedge at `apex` between `lo` and `hi`
