@@ -177,6 +177,11 @@ pub(crate) fn segment_meets_box(a: Vec2, b: Vec2, lo: Vec2, hi: Vec2) -> bool {
     true
 }
 
+/// Length of the polyline through `points`, Nm (0 for fewer than two).
+pub fn polyline_length_nm(points: &[Vec2]) -> f64 {
+    points.windows(2).map(|w| w[0].distance(w[1])).sum()
+}
+
 /// Distance between segments `a`–`b` and `c`–`d` (0 when they cross).
 pub fn segment_segment_distance(a: Vec2, b: Vec2, c: Vec2, d: Vec2) -> f64 {
     if segments_intersect(a, b, c, d) {

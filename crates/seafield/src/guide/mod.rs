@@ -412,8 +412,7 @@ impl Guide {
         let lv = self.levels[0].get_or_init(|| Level::build(self, 0));
         let points = self.search(lv, start, goal, bound_nm, &mut GuideStats::default())?;
         let points = self.smooth(points);
-        let length: f64 = points.windows(2).map(|w| w[0].distance(w[1])).sum();
-        (length <= bound_nm).then_some(points)
+        (crate::geometry::polyline_length_nm(&points) <= bound_nm).then_some(points)
     }
 
     /// Clearance of point `p` from the nearest obstacle, Nm (0 inside).

@@ -168,16 +168,26 @@ impl Steps<'_, '_> {
     /// admissible is still taken.
     pub(super) fn calmed(&self, found: Option<(f64, Vec2)>) -> Option<(f64, Vec2)> {
         let (course, _) = found?;
-        let turn = turn_deg(self.course_deg, course);
-        if self.calm(turn) {
+        let eased = self.eased(course);
+        if eased == course {
             return found;
         }
-        let eased = normalize_course_deg(
-            self.course_deg + turn.signum() * self.planner.options.reversal_turn_deg,
-        );
         match self.admissible(eased) {
             Some(to) => Some((eased, to)),
             None => found,
+        }
+    }
+
+    /// `course_deg` when a step onto it is calm ([`Steps::calm`]), else the course that
+    /// turns by [`PlannerOptions::reversal_turn_deg`] only, the same way: not checked.
+    pub(super) fn eased(&self, course_deg: f64) -> f64 {
+        let turn = turn_deg(self.course_deg, course_deg);
+        if self.calm(turn) {
+            course_deg
+        } else {
+            normalize_course_deg(
+                self.course_deg + turn.signum() * self.planner.options.reversal_turn_deg,
+            )
         }
     }
 

@@ -327,7 +327,6 @@ impl<'a> Planner<'a> {
             straight + 0.25 * (route_nm - straight).max(0.0),
             1.05 * route_nm + 2.0 * self.safety_nm(),
         ];
-        let length = |p: &[Vec2]| -> f64 { p.windows(2).map(|w| w[0].distance(w[1])).sum() };
         let wide = self.corridor_obstacles(bounds[1])?;
         // The narrower corridor only when it leaves obstacles out: else its search is the
         // wider one's.
@@ -349,7 +348,7 @@ impl<'a> Planner<'a> {
             return Some(p);
         }
         match guides.path_within(s, g, Prefer::Narrow).0 {
-            GuidePath::Path(p) if length(&p) <= bounds[1] => Some(p),
+            GuidePath::Path(p) if crate::geometry::polyline_length_nm(&p) <= bounds[1] => Some(p),
             _ => None,
         }
     }
@@ -934,14 +933,9 @@ impl<'p, 'a> Steps<'p, 'a> {
             && matches!(self.mode, Mode::Field)
             && self.force(goal).norm() > 0.0
         {
-            let mut c = self.field_course(goal);
             // Every course is clear here, so a reversal is always calmed.
-            let turn = turn_deg(self.course_deg, c);
-            if !self.calm(turn) {
-                c = normalize_course_deg(
-                    self.course_deg + turn.signum() * pl.options.reversal_turn_deg,
-                );
-            }
+            let field = self.field_course(goal);
+            let c = self.eased(field);
             self.t_s += s.planner.time_step_s;
             self.take(self.position + course_to_unit(c) * pl.step_nm, c);
             if self.stalled() {
