@@ -123,7 +123,6 @@ impl Polygon {
     pub fn with_holes(outer: Vec<Vec2>, holes: Vec<Vec<Vec2>>) -> Self {
         let mut p = Polygon::new(outer);
         p.holes = holes.into_iter().map(Polygon::new).collect();
-        p.crossings = Memo::default();
         p
     }
     /// The holes, each as a hole-less polygon of its ring (open, counter-clockwise; its

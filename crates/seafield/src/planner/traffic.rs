@@ -30,7 +30,9 @@
 //!   earlier for a turn-limited ship by [`crate::traffic::colregs::for_ship`]), then act
 //!   alone as a give-way ship would, to starboard only for a crossing ship on the port side
 //!   (rule 17(c)). An alteration must end the encounter: one that runs alongside the other
-//!   ship is refused ([`TrafficParams::resolving_speed`]).
+//!   ship is refused ([`TrafficParams::resolving_speed`]). For a crossing ship on her port
+//!   side she does not turn to port towards it (back to the route included) while the two
+//!   still close within the horizon.
 //! - **Past and clear**: when the course the route asks for would now open the range, or
 //!   pass at the clear distance without crossing ahead, the encounter is over and the route
 //!   resumes.
@@ -48,7 +50,7 @@ use crate::geometry::Vec2;
 use crate::traffic::colregs::{self, Encounter, Role, ShipState};
 use crate::traffic::cpa::{Mover, closest_in_interval, cpa};
 use crate::traffic::manoeuvre::{self, Sides};
-use crate::units::{course_to_unit, normalize_course_deg};
+use crate::units::{course_to_unit, normalize_course_deg, turn_deg};
 
 /// Tuning of the traffic steering. The rules' own thresholds are in
 /// [`crate::traffic::colregs::ColregsConfig`].
@@ -295,7 +297,7 @@ impl Steps<'_, '_> {
             // included); she holds her course until the range opens (or the closest
             // approach is beyond the rules' horizon).
             let port_towards = self.traffic.tracks[k].encounter == Encounter::CrossingStandOn
-                && crate::units::turn_deg(self.course_deg, intended_deg)
+                && turn_deg(self.course_deg, intended_deg)
                     < -crate::traffic::compliance::TURN_STEP_DEG
                 && (0.0..cfg.horizon_s).contains(&cpa(&own_now, &movers[k]).tcpa_s);
             let track = &mut self.traffic.tracks[k];
@@ -332,7 +334,7 @@ impl Steps<'_, '_> {
                     // turns through to get back to it, opens the range or passes at the
                     // clear distance without crossing ahead.
                     let crossing = track.encounter == Encounter::CrossingGiveWay;
-                    let turn = crate::units::turn_deg(self.course_deg, intended_deg);
+                    let turn = turn_deg(self.course_deg, intended_deg);
                     let n = (turn.abs() / 15.0).ceil().max(1.0) as usize;
                     // Within the horizon the danger is read with (none at close
                     // quarters, here out to the clear margin beyond them): a course that
