@@ -702,21 +702,29 @@ impl SegmentWalk {
     }
 
     fn visit(&mut self, node: &ParentNode<Primitive>) {
-        // Nearest children first, so that the bound falls quickly.
-        let mut order: Vec<(f64, &RTreeNode<Primitive>)> = node
-            .children()
-            .iter()
-            .map(|c| {
-                // A leaf is measured exactly when reached: at most a node's few children.
-                let d = match c {
-                    RTreeNode::Leaf(_) => 0.0,
-                    RTreeNode::Parent(inner) => self.box_distance(&inner.envelope()),
-                };
-                (d, c)
-            })
-            .collect();
+        // Nearest children first, so that the bound falls quickly; a node's few children
+        // are ordered on the stack (a heap buffer per node cost more than the walk).
+        const INLINE: usize = 8;
+        let children = node.children();
+        let mut inline: [(f64, Option<&RTreeNode<Primitive>>); INLINE] = [(0.0, None); INLINE];
+        let mut spill = Vec::new();
+        let order = if children.len() <= INLINE {
+            &mut inline[..children.len()]
+        } else {
+            spill.resize(children.len(), (0.0, None));
+            &mut spill[..]
+        };
+        for (slot, c) in order.iter_mut().zip(children) {
+            // A leaf is measured exactly when reached: at most a node's few children.
+            let d = match c {
+                RTreeNode::Leaf(_) => 0.0,
+                RTreeNode::Parent(inner) => self.box_distance(&inner.envelope()),
+            };
+            *slot = (d, Some(c));
+        }
         order.sort_unstable_by(|x, y| x.0.total_cmp(&y.0));
-        for (d, child) in order {
+        for &(d, child) in order.iter() {
+            let Some(child) = child else { continue };
             if d - self.slack >= self.best {
                 break;
             }
