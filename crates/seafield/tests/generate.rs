@@ -3,8 +3,8 @@
 //! distance; the witnessed categories' routes, re-checked by brute force with `geo`.
 
 use seafield::generate::{
-    Category, ENDPOINT_MARGIN_NM, Feasibility, Generated, check_witness, feasibility_by_grid,
-    generate, generate_all_mixed, generate_mixed, generation_cell_nm,
+    Category, ENDPOINT_MARGIN_NM, Feasibility, Generated, WitnessFault, check_witness,
+    feasibility_by_grid, generate, generate_all_mixed, generate_mixed, generation_cell_nm,
 };
 use seafield::units::{distance_nm, turn_deg, unit_to_course_deg};
 use seafield::{Circle, Obstacle, PlannerConfig, Polygon, Scenario, Vec2};
@@ -415,19 +415,35 @@ fn a_broken_witness_fails_the_proof() {
     assert_eq!(check_witness(s, &route), Ok(()));
     let mut moved = route.clone();
     moved[0].x += 1e-9;
-    assert!(check_witness(s, &moved).is_err());
+    assert!(matches!(
+        check_witness(s, &moved),
+        Err(WitnessFault::StartsOffShip { .. })
+    ));
     let mut tight = s.clone();
     tight.ship.max_turn_rate_deg_per_min = Some(s.ship.max_turn_rate_deg_per_min.unwrap() / 10.0);
-    assert!(check_witness(&tight, &route).is_err());
+    assert!(matches!(
+        check_witness(&tight, &route),
+        Err(WitnessFault::TurnTooSharp { turn_deg, max_deg, .. }) if turn_deg.abs() > max_deg
+    ));
     let mut far = s.clone();
     far.ship.speed_kn *= 1.01;
-    assert!(check_witness(&far, &route).is_err());
+    assert!(matches!(
+        check_witness(&far, &route),
+        Err(WitnessFault::StepLength { step: 0, length_nm, expected_nm }) if length_nm < expected_nm
+    ));
     let mut wide = s.clone();
     // Wider than the channel is (its free width is at most 4 Nm).
     wide.planner.safety_distance_nm *= 3.1;
     wide.planner.detection_range_nm *= 3.1;
-    assert!(check_witness(&wide, &route).is_err());
-    assert!(check_witness(s, &route[..route.len() / 2]).is_err());
+    assert!(matches!(
+        check_witness(&wide, &route),
+        Err(WitnessFault::StartTooClose { .. } | WitnessFault::TooClose { .. })
+    ));
+    assert!(matches!(
+        check_witness(s, &route[..route.len() / 2]),
+        Err(WitnessFault::EndsOffGoal { .. })
+    ));
+    assert_eq!(check_witness(s, &[]), Err(WitnessFault::Empty));
 }
 
 /// The gap: the point of the witness nearest the obstacles is on the gap's bisector, and

@@ -389,7 +389,7 @@ impl Buckets {
 /// component away from its nearest point): the distance to a convex set is convex along a
 /// line, so it then only grows along the step. The route cannot enter a polygon without
 /// crossing an edge, and it starts outside every obstacle.
-pub fn check(scenario: &Scenario, route: &[Vec2]) -> Result<(), String> {
+pub fn check(scenario: &Scenario, route: &[Vec2]) -> Result<(), WitnessFault> {
     let ship = &scenario.ship;
     let cfg = &scenario.planner;
     let safety = cfg.safety_distance_nm;
@@ -399,20 +399,21 @@ pub fn check(scenario: &Scenario, route: &[Vec2]) -> Result<(), String> {
         .map(|r| r * cfg.time_step_s / 60.0)
         .filter(|&d| d < 180.0);
     let (Some(&first), Some(&last)) = (route.first(), route.last()) else {
-        return Err("the route is empty".into());
+        return Err(WitnessFault::Empty);
     };
     if first != ship.position {
-        return Err(format!("the route starts at {first:?}, not at the ship"));
+        return Err(WitnessFault::StartsOffShip { at: first });
     }
     if last.distance(scenario.goal.position) > scenario.goal.radius_nm {
-        return Err(format!(
-            "the route ends at {last:?}, outside the goal radius"
-        ));
+        return Err(WitnessFault::EndsOffGoal { at: last });
     }
     for (i, o) in scenario.obstacles.iter().enumerate() {
         let c = o.clearance_nm(first);
         if c.is_nan() || c < safety {
-            return Err(format!("the start is {c} Nm from obstacles[{i}]"));
+            return Err(WitnessFault::StartTooClose {
+                obstacle: i,
+                clearance_nm: c,
+            });
         }
     }
     let mut course = ship.course_deg;
@@ -420,13 +421,21 @@ pub fn check(scenario: &Scenario, route: &[Vec2]) -> Result<(), String> {
         let d = w[1] - w[0];
         let off = (d.norm() - step).abs();
         if off.is_nan() || off > 1e-9 * step {
-            return Err(format!("step {k} is {} Nm, not {step}", d.norm()));
+            return Err(WitnessFault::StepLength {
+                step: k,
+                length_nm: d.norm(),
+                expected_nm: step,
+            });
         }
         let c = unit_to_course_deg(d);
         if let Some(max) = max_turn_deg {
             let turn = turn_deg(course, c);
             if turn.is_nan() || turn.abs() > max {
-                return Err(format!("step {k} turns {turn}°, more than {max}°"));
+                return Err(WitnessFault::TurnTooSharp {
+                    step: k,
+                    turn_deg: turn,
+                    max_deg: max,
+                });
             }
         }
         course = c;
@@ -474,12 +483,72 @@ pub fn check(scenario: &Scenario, route: &[Vec2]) -> Result<(), String> {
                     continue;
                 }
             }
-            return Err(format!(
-                "step {k} ({a:?} to {b:?}) comes {c} Nm from an obstacle, closer than {safety}"
-            ));
+            return Err(WitnessFault::TooClose {
+                step: k,
+                clearance_nm: c,
+                safety_nm: safety,
+            });
         }
     }
     Ok(())
+}
+
+/// Why a route is not a witness: the first thing [`check_witness`](super::check_witness) found wrong with it.
+#[derive(Clone, Copy, Debug, PartialEq, thiserror::Error)]
+pub enum WitnessFault {
+    /// The route has no point.
+    #[error("the route is empty")]
+    Empty,
+    /// The first point is not the ship's position.
+    #[error("the route starts at ({}, {}), not at the ship", at.x, at.y)]
+    StartsOffShip {
+        /// The route's first point.
+        at: Vec2,
+    },
+    /// The last point is outside the goal radius.
+    #[error("the route ends at ({}, {}), outside the goal radius", at.x, at.y)]
+    EndsOffGoal {
+        /// The route's last point.
+        at: Vec2,
+    },
+    /// The start is closer than the safety distance to an obstacle.
+    #[error("the start is {clearance_nm} Nm from obstacles[{obstacle}]")]
+    StartTooClose {
+        /// Index of the obstacle in the scenario.
+        obstacle: usize,
+        /// The start's clearance from it, Nm.
+        clearance_nm: f64,
+    },
+    /// A step is not V·dt long.
+    #[error("step {step} is {length_nm} Nm, not {expected_nm}")]
+    StepLength {
+        /// Index of the step (0 is the first).
+        step: usize,
+        /// Its length, Nm.
+        length_nm: f64,
+        /// V·dt, Nm.
+        expected_nm: f64,
+    },
+    /// A step turns more than the ship's turn-rate limit allows in one time step.
+    #[error("step {step} turns {turn_deg}°, more than {max_deg}°")]
+    TurnTooSharp {
+        /// Index of the step.
+        step: usize,
+        /// Its course change, degrees (positive clockwise).
+        turn_deg: f64,
+        /// The most the ship can turn in one time step, degrees.
+        max_deg: f64,
+    },
+    /// A step comes closer than the safety distance to an obstacle.
+    #[error("step {step} comes {clearance_nm} Nm from an obstacle, closer than {safety_nm}")]
+    TooClose {
+        /// Index of the step.
+        step: usize,
+        /// The step's least clearance, Nm.
+        clearance_nm: f64,
+        /// The safety distance, Nm.
+        safety_nm: f64,
+    },
 }
 
 #[cfg(test)]
