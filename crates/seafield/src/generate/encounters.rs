@@ -29,8 +29,8 @@
 //! and of every target's own track until own ship would arrive (0.3 Nm: no target runs
 //! aground), and [`super::feasibility_by_grid`] proves the scenario statically feasible.
 //! Draws that fail are redrawn from a derived seed; after as many draws as the static
-//! categories allow, those of [`FALLBACK_SEED`] are used (a unit test checks that one passes), named after the seed
-//! asked for.
+//! categories allow, those of [`FALLBACK_SEED`] are used (a unit test checks that one
+//! passes), named after the seed asked for.
 //!
 //! # Units
 //! Nm, knots, seconds, degrees true; x east, y north.
