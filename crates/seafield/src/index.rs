@@ -465,6 +465,38 @@ impl<'a> ObstacleIndex<'a> {
         );
     }
 
+    /// True when some primitive's clearance from `p` is at most `range_nm` (its distance;
+    /// a polygon's interior is not considered): the query stops at the first one found.
+    pub fn any_within(&self, p: Vec2, range_nm: f64) -> bool {
+        self.primitives
+            .locate_within_distance([p.x, p.y], range_nm * range_nm)
+            .next()
+            .is_some()
+    }
+
+    /// A distance from `p` within which there is no primitive, Nm: at least `known_nm`
+    /// (which the caller knows to be free), and at least half the nearest primitive's
+    /// distance when that is beyond `first_nm`: `first_nm`, 2·`first_nm` … are probed with
+    /// [`ObstacleIndex::any_within`] and the last free one is the answer (infinite without
+    /// obstacles). Beside a coast of 10⁶ edges a nearest-neighbour search costs as much as
+    /// a third of a step, and a bound within a factor of two is all a cache needs.
+    pub fn clear_within_nm(&self, p: Vec2, known_nm: f64, first_nm: f64) -> f64 {
+        if self.is_empty() {
+            return f64::INFINITY;
+        }
+        let mut free = known_nm;
+        let mut r = first_nm.max(known_nm);
+        // Doubling from a positive radius passes any finite distance within 2 000 probes.
+        for _ in 0..2_000 {
+            if !(r > 0.0 && r.is_finite()) || self.any_within(p, r) {
+                break;
+            }
+            free = r;
+            r *= 2.0;
+        }
+        free
+    }
+
     /// The distance from `p` to the nearest primitive, Nm (a polygon's interior is not
     /// considered: a point inside gets its distance to the boundary); infinite without
     /// obstacles.
@@ -967,6 +999,29 @@ mod tests {
                 .filter(|&(_, d)| d < range)
                 .collect();
             assert_eq!(got.len(), brute.len(), "at {p:?} within {range}");
+            // The nearest primitive of all: the least boundary distance; and whether any
+            // is within a range.
+            let least = obstacles
+                .iter()
+                .map(|o| boundary_distance(o, p))
+                .fold(f64::INFINITY, f64::min);
+            let nearest = index.nearest_primitive_nm(p);
+            assert!(
+                (nearest - least).abs() < 1e-12,
+                "nearest primitive at {p:?}"
+            );
+            for r in [0.5 * least, least * (1.0 + 1e-9) + 1e-12, 2.0 * least + 0.1] {
+                assert_eq!(
+                    index.any_within(p, r),
+                    r >= least,
+                    "any within {r} of {p:?}"
+                );
+            }
+            let free = index.clear_within_nm(p, 0.0, 0.05);
+            assert!(
+                free <= least && (free >= 0.5 * least || free == 0.0),
+                "free {free}, nearest {least}"
+            );
             for (&(i, n), &(j, d)) in got.iter().zip(&brute) {
                 assert_eq!(i, j, "at {p:?}");
                 assert!((n.clearance_nm - d).abs() < 1e-12, "obstacle {i} at {p:?}");

@@ -668,8 +668,9 @@ struct Nearby {
     valid_nm: f64,
     /// The primitives within [`Planner::nearby_nm`] and a margin of `center`.
     prims: Vec<Primitive>,
-    /// When `prims` is empty: the distance from `center` to the nearest primitive, Nm
-    /// (nothing is nearer); else 0.
+    /// When `prims` is empty: nothing is nearer `center` than this, Nm — the distance to
+    /// the nearest primitive when that is beyond `field_nm`, else the radius of the load
+    /// (whose primitives are none); else 0.
     clear_nm: f64,
     loaded: bool,
     /// The primitives within `field_nm` of `center`, in the order of their obstacles, when
@@ -677,6 +678,11 @@ struct Nearby {
     field: Vec<Primitive>,
     field_nm: f64,
     field_listed: bool,
+    /// The centre of the last load whose field list overflowed: within `field_nm` of it
+    /// the list is not tried again (beside a dense coast every try would count
+    /// [`PlannerOptions::field_scan_max`] primitives only to give up; the field then reads
+    /// the index, which is exact either way).
+    crowded_at: Option<Vec2>,
 }
 
 /// The route as an iterator of points; see [`Planner::steps`].

@@ -6,9 +6,10 @@ use super::*;
 impl Steps<'_, '_> {
     /// Loads the primitives a step may come near (within [`Planner::nearby_nm`] of the
     /// ship, and a margin), when the ship has left the
-    /// margin of the last load. Where there are none, the distance to the nearest
-    /// primitive is kept instead: nothing needs loading again until the ship has come
-    /// that near, and the field needs no query while that is beyond its range.
+    /// margin of the last load. Where there are none, a distance within which there is no
+    /// primitive is kept instead (the nearest one's, in open water): nothing needs loading
+    /// again until the ship has come that near, and the field needs no query while that is
+    /// beyond its range.
     pub(super) fn refresh_nearby(&mut self) {
         let p = self.planner;
         let n = &mut self.nearby;
@@ -20,8 +21,11 @@ impl Steps<'_, '_> {
         n.prims.clear();
         p.index
             .primitives_within(self.position, p.nearby_nm + margin, &mut n.prims);
+        n.field_nm = p.scenario.planner.detection_range_nm + margin + 2.0 * p.step_nm;
         if n.prims.is_empty() {
-            n.clear_nm = p.index.nearest_primitive_nm(self.position);
+            n.clear_nm = p
+                .index
+                .clear_within_nm(self.position, p.nearby_nm + margin, n.field_nm);
             n.valid_nm = (n.clear_nm - p.nearby_nm).max(margin);
         } else {
             n.clear_nm = 0.0;
@@ -30,8 +34,11 @@ impl Steps<'_, '_> {
         // The field's list: every point the field is read at (the ship, a step ahead) is
         // within the margin and a step of `center`.
         n.field.clear();
-        n.field_nm = p.scenario.planner.detection_range_nm + margin + 2.0 * p.step_nm;
+        let crowded = n
+            .crowded_at
+            .is_some_and(|c| c.distance(self.position) <= n.field_nm);
         n.field_listed = n.clear_nm < n.field_nm
+            && !crowded
             && p.index.primitives_near_at_most(
                 self.position,
                 n.field_nm,
@@ -40,6 +47,8 @@ impl Steps<'_, '_> {
             );
         if n.field_listed {
             n.field.sort_by_key(|q| q.obstacle);
+        } else if n.clear_nm < n.field_nm && !crowded {
+            n.crowded_at = Some(self.position);
         }
         n.loaded = true;
     }
