@@ -492,3 +492,32 @@ fn an_alteration_for_one_ship_is_not_to_port_towards_a_crossing_one() {
         assert!(e.compliance.complied(), "{e:?}");
     }
 }
+
+/// A give-way ship that passed astern of a slow crossing ship and then ran north beside
+/// her, faster, on the course she had altered to: the way back to the goal crossed the
+/// other's track ahead of her within the horizon however far ahead own ship drew (the time
+/// to the track stayed the same), so the encounter was never past and clear and she held
+/// on for 54 Nm on an 18.7 Nm passage (once for 2 776 Nm, to the step limit). Crossing
+/// ahead counts at close quarters only now, and an encounter whose ships open beyond them
+/// is over: she turns for the goal.
+#[test]
+fn a_give_way_ship_resumes_once_the_other_is_past_and_clear() {
+    let s = generated("three-ship+obstacles", 8997838849176845732);
+    let p = planned(&s);
+    let straight = s.ship.position.distance(s.goal.position);
+    let length: f64 = p
+        .points
+        .windows(2)
+        .map(|w| w[0].position.distance(w[1].position))
+        .sum();
+    assert!(
+        length < 2.0 * straight,
+        "{length} Nm for {straight} Nm in a straight line"
+    );
+    let e = &p.encounters[1];
+    assert_eq!(
+        e.encounter,
+        seafield::traffic::colregs::Encounter::CrossingGiveWay
+    );
+    assert!(e.compliance.complied(), "{e:?}");
+}

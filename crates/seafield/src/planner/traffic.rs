@@ -205,8 +205,22 @@ fn sides_of(encounter: Encounter) -> Sides {
 }
 
 /// Own ship on the straight line from `p` on `course_deg` would cross the track of `other`
-/// ahead of it (rule 15: a give-way ship avoids crossing ahead), within `horizon_s`.
-fn crosses_ahead(p: Vec2, course_deg: f64, speed_kn: f64, other: &Mover, horizon_s: f64) -> bool {
+/// ahead of it (rule 15: a give-way ship avoids crossing ahead), within `horizon_s` and
+/// less than `within_nm` from it at that moment.
+///
+/// The range bound is what lets an encounter end: a ship that gave way and now runs
+/// nearly parallel to the other's track, faster, crosses it ahead within the horizon
+/// however far she has drawn ahead (the time to the track stays the same), so without it
+/// the route could never resume (a give-way ship once held on for 2 776 Nm). Crossing the
+/// track miles ahead is not the close-quarters situation rule 15 is about.
+fn crosses_ahead(
+    p: Vec2,
+    course_deg: f64,
+    speed_kn: f64,
+    other: &Mover,
+    horizon_s: f64,
+    within_nm: f64,
+) -> bool {
     let Some(w) = other.velocity_kn.normalized() else {
         return false;
     };
@@ -223,7 +237,7 @@ fn crosses_ahead(p: Vec2, course_deg: f64, speed_kn: f64, other: &Mover, horizon
     }
     let own = p + u * tau_h;
     let vessel = q + other.velocity_kn * tau_h;
-    w.dot(own - vessel) > 0.0
+    w.dot(own - vessel) > 0.0 && (own - vessel).norm() < within_nm
 }
 
 impl Steps<'_, '_> {
@@ -347,16 +361,38 @@ impl Steps<'_, '_> {
                     } else {
                         cfg.horizon_s
                     };
+                    // Crossing ahead counts at close quarters only (see `crosses_ahead`).
+                    let ahead_nm = required * tp.close_quarters;
                     let clear_on = |c: f64| {
                         let own = Mover::from_course(here, c, speed);
                         let least = closest_in_interval(&own, &movers[k], 0.0, horizon);
                         cpa(&own, &movers[k]).tcpa_s <= 0.0
                             || (least.distance_nm >= clear
                                 && !(crossing
-                                    && crosses_ahead(here, c, speed, &movers[k], cfg.horizon_s)))
+                                    && crosses_ahead(
+                                        here,
+                                        c,
+                                        speed,
+                                        &movers[k],
+                                        cfg.horizon_s,
+                                        ahead_nm,
+                                    )))
                     };
+                    // Or over: the ships open on the course held, beyond close quarters,
+                    // and the route's own course is no danger. Without this a held
+                    // alteration keeps suiting (an opening ship passes clear) and the
+                    // encounter lasts as long as some course back to the route does not
+                    // pass at the clear margin.
+                    let opened = !near_clear
+                        && cpa(&own_now, &movers[k]).tcpa_s <= 0.0
+                        && !{
+                            let c = cpa(&own_intended, &movers[k]);
+                            c.dcpa_nm < danger && c.tcpa_s > 0.0 && c.tcpa_s < cfg.horizon_s
+                        };
                     if !port_towards
-                        && (1..=n).all(|i| clear_on(self.course_deg + turn * i as f64 / n as f64))
+                        && (opened
+                            || (1..=n)
+                                .all(|i| clear_on(self.course_deg + turn * i as f64 / n as f64)))
                     {
                         track.phase = Phase::Idle;
                         track.ended_s = Some(self.t_s);
@@ -505,6 +541,8 @@ impl Steps<'_, '_> {
                     s.ship.speed_kn,
                     &movers[k],
                     s.colregs.horizon_s,
+                    // An alteration must not cross ahead at any range (rule 15).
+                    f64::INFINITY,
                 )
         })
     }
@@ -589,12 +627,17 @@ mod tests {
         // 3 Nm east of own ship's track: it reaches own track after 18 min.
         let other = Mover::from_course(Vec2::new(3.0, 3.0), 270.0, 10.0);
         // Own ship north at 20 kn reaches the other's track in 9 min, ahead of it.
-        assert!(crosses_ahead(Vec2::ZERO, 0.0, 20.0, &other, 3600.0));
+        let any = f64::INFINITY;
+        assert!(crosses_ahead(Vec2::ZERO, 0.0, 20.0, &other, 3600.0, any));
         // At 5 kn it gets there in 36 min, after the other has passed: astern.
-        assert!(!crosses_ahead(Vec2::ZERO, 0.0, 5.0, &other, 3600.0));
+        assert!(!crosses_ahead(Vec2::ZERO, 0.0, 5.0, &other, 3600.0, any));
         // Sailing parallel to the other's track, it never crosses.
-        assert!(!crosses_ahead(Vec2::ZERO, 270.0, 10.0, &other, 3600.0));
+        assert!(!crosses_ahead(Vec2::ZERO, 270.0, 10.0, &other, 3600.0, any));
         // Beyond the horizon it does not count.
-        assert!(!crosses_ahead(Vec2::ZERO, 0.0, 20.0, &other, 60.0));
+        assert!(!crosses_ahead(Vec2::ZERO, 0.0, 20.0, &other, 60.0, any));
+        // At the crossing (9 min) the other is 1.5 Nm short of it: it counts within 2 Nm,
+        // not within 1 Nm.
+        assert!(crosses_ahead(Vec2::ZERO, 0.0, 20.0, &other, 3600.0, 2.0));
+        assert!(!crosses_ahead(Vec2::ZERO, 0.0, 20.0, &other, 3600.0, 1.0));
     }
 }
