@@ -521,3 +521,30 @@ fn a_give_way_ship_resumes_once_the_other_is_past_and_clear() {
     );
     assert!(e.compliance.complied(), "{e:?}");
 }
+
+/// A stand-on ship at 5.1 kn acting alone for a crossing ship at 5.2 kn on her port side
+/// turned 130° to starboard, onto the other's own course, and ran beside her 1.6 Nm off
+/// for 16 h (175 Nm on an 8 Nm passage): once that alteration no longer suited (it never
+/// ends the encounter), none from the course first altered from did, and the least bad of
+/// them, the one alongside, was held. A second alteration from the course held now is
+/// tried then, and she draws away and turns for the goal astern of the other.
+#[test]
+fn an_alteration_that_runs_alongside_the_other_ship_is_not_held() {
+    let s = generated("crossing-stand-on+obstacles", 1458330674759533028);
+    let p = planned(&s);
+    let straight = s.ship.position.distance(s.goal.position);
+    let length: f64 = p
+        .points
+        .windows(2)
+        .map(|w| w[0].position.distance(w[1].position))
+        .sum();
+    assert!(
+        length < 4.0 * straight,
+        "{length} Nm for {straight} Nm in a straight line"
+    );
+    assert!(
+        p.encounters[0].compliance.complied(),
+        "{:?}",
+        p.encounters[0]
+    );
+}

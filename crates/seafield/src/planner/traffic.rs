@@ -428,8 +428,19 @@ impl Steps<'_, '_> {
                 return Some(a.course_deg);
             }
         }
-        let base = self.traffic.action.map_or(self.course_deg, |a| a.base_deg);
-        let course = self.choose_alteration(base, movers, &acting);
+        let mut base = self.traffic.action.map_or(self.course_deg, |a| a.base_deg);
+        let (mut course, suits) = self.choose_alteration(base, movers, &acting);
+        // None from the course first altered from suits any more: a second alteration,
+        // from the course held now. Without it the least bad of the first ones is held,
+        // which may be a course alongside the other ship at her speed (it keeps the
+        // distance best) that never ends the encounter: a stand-on ship that turned 130°
+        // to starboard onto a crossing ship's course ran beside her for 16 h.
+        if !suits && self.traffic.action.is_some() {
+            let (again, again_suits) = self.choose_alteration(self.course_deg, movers, &acting);
+            if again_suits {
+                (base, course) = (self.course_deg, again);
+            }
+        }
         self.traffic.action = Some(Action {
             base_deg: base,
             course_deg: course,
@@ -570,8 +581,8 @@ impl Steps<'_, '_> {
     /// least [`crate::traffic::colregs::ColregsConfig::min_alteration_deg`], on the sides
     /// they allow, that suits every vessel ([`Steps::alteration_suits`]); when none does,
     /// the one that keeps the largest margin (safety before the rules), with a clear run
-    /// preferred.
-    fn choose_alteration(&self, base_deg: f64, movers: &[Mover], acting: &[usize]) -> f64 {
+    /// preferred. True with the course when it suits.
+    fn choose_alteration(&self, base_deg: f64, movers: &[Mover], acting: &[usize]) -> (f64, bool) {
         let pl = self.planner;
         let tp = pl.options.traffic;
         let cfg = &pl.scenario.colregs;
@@ -603,7 +614,7 @@ impl Steps<'_, '_> {
                 for &sign in *signs {
                     let c = normalize_course_deg(base_deg + sign * d);
                     if self.alteration_suits(c, movers, acting) {
-                        return c;
+                        return (c, true);
                     }
                     let key = (self.run_is_clear(c), self.alteration_margin(c, movers), c);
                     if best.is_none_or(|b| (key.0, key.1) > (b.0, b.1)) {
@@ -613,7 +624,7 @@ impl Steps<'_, '_> {
                 d += tp.alteration_increment_deg;
             }
         }
-        best.map_or(base_deg, |b| b.2)
+        (best.map_or(base_deg, |b| b.2), false)
     }
 }
 
