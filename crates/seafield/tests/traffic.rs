@@ -548,3 +548,20 @@ fn an_alteration_that_runs_alongside_the_other_ship_is_not_held() {
         p.encounters[0]
     );
 }
+
+/// Being overtaken beside two islands, own ship acted alone at 28 min, when the islands
+/// left no alteration that would still do if she held on a step longer: the judge read
+/// rule 17(a)(ii)'s trigger in open water and called it early. It weighs the coast as the
+/// planner does now (a straight run of the alteration's course clear of the obstacles).
+#[test]
+fn a_stand_on_ship_beside_a_coast_acts_sooner_and_is_not_early() {
+    let s = generated("being-overtaken+obstacles", 17262337082767831278);
+    let p = planned(&s);
+    let e = &p.encounters[0];
+    assert_eq!(
+        e.encounter,
+        seafield::traffic::colregs::Encounter::BeingOvertaken
+    );
+    assert_eq!(e.first_alteration.map(|a| a.t_s), Some(1680.0));
+    assert!(e.compliance.complied(), "{e:?}");
+}

@@ -418,10 +418,18 @@ impl<'a> Planner<'a> {
         let (outcome, escapes, guide, vessel_breaches) = steps.finish();
         Plan {
             outcome,
-            encounters: crate::traffic::compliance::evaluate_with(
+            encounters: crate::traffic::compliance::evaluate_in(
                 &points,
                 self.scenario,
                 &self.options.traffic,
+                // The traffic steering's own test of an alteration's course.
+                &|p, c| {
+                    let len = self.options.traffic.run_check_nm.max(self.step_nm);
+                    let to = p + course_to_unit(c) * len;
+                    self.index
+                        .segment_nearest_below(p, to, self.safety_nm() + self.slack_nm)
+                        .is_none()
+                },
             ),
             points,
             escapes,

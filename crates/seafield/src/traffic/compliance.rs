@@ -58,7 +58,10 @@
 //!   the other could read) before the rule 17(a)(ii) trigger, the first point from the
 //!   onset where, on the course she arrived on, TCPA ≤
 //!   [`ColregsConfig::stand_on_act_tcpa_s`] or range ≤
-//!   [`ColregsConfig::stand_on_act_range_nm`] ([`Breach::StandOnAlteredEarly`]); rule
+//!   [`ColregsConfig::stand_on_act_range_nm`], or where holding on a step longer would
+//!   leave no alteration that keeps the other clear with a straight run clear of the
+//!   coast (rule 17(b): beside a coast the moment comes sooner; the coast's test is the
+//!   planner's, [`evaluate_in`]) ([`Breach::StandOnAlteredEarly`]); rule
 //!   17(c), crossing only, the first significant alteration from the trigger to the end of
 //!   the encounter not to port ([`Breach::AlteredToPort`]).
 //!
@@ -366,11 +369,37 @@ pub fn evaluate_with(
     scenario: &Scenario,
     traffic: &TrafficParams,
 ) -> Vec<EncounterReport> {
+    let step_nm = scenario.ship.speed_kn * scenario.planner.time_step_s / SECONDS_PER_HOUR;
+    let len = traffic.run_check_nm.max(step_nm);
+    let safety = scenario.planner.safety_distance_nm;
+    // Every obstacle, every time: this is for callers without the planner's index (the
+    // planner passes its own test to [`evaluate_in`]).
+    let coast = |p: Vec2, course_deg: f64| {
+        let q = p + course_to_unit(course_deg) * len;
+        scenario
+            .obstacles
+            .iter()
+            .all(|o| o.segment_clearance_nm(p, q) >= safety)
+    };
+    evaluate_in(points, scenario, traffic, &coast)
+}
+
+/// [`evaluate_with`] with the coast's test given: `run_clear(p, course_deg)` says whether a
+/// straight run from `p` on that course (of [`TrafficParams::run_check_nm`]) keeps the
+/// safety distance from the static obstacles — the planner's own test of an alteration's
+/// course. Rule 17(a)(ii)'s trigger weighs it: a stand-on ship beside a coast has fewer
+/// alterations left, so the moment she must act (rule 17(b)) comes sooner there.
+pub fn evaluate_in(
+    points: &[TrajectoryPoint],
+    scenario: &Scenario,
+    traffic: &TrafficParams,
+    run_clear: &dyn Fn(Vec2, f64) -> bool,
+) -> Vec<EncounterReport> {
     let mut reports: Vec<EncounterReport> = scenario
         .vessels
         .iter()
         .enumerate()
-        .map(|(k, v)| Judge::new(points, scenario, v, *traffic).report(k))
+        .map(|(k, v)| Judge::new(points, scenario, v, *traffic, run_clear).report(k))
         .collect();
     // A stand-on ship that altered early while she had to give way to another ship, or
     // acted alone for another she stood on for, kept one rule by breaking the other: say
@@ -437,6 +466,9 @@ struct Judge<'a> {
     safety_nm: f64,
     /// The planner's traffic settings the judge reads danger with.
     traffic: TrafficParams,
+    /// Whether a straight run from a point on a course keeps clear of the coast
+    /// ([`evaluate_in`]).
+    run_clear: &'a dyn Fn(Vec2, f64) -> bool,
 }
 
 impl<'a> Judge<'a> {
@@ -445,8 +477,10 @@ impl<'a> Judge<'a> {
         scenario: &'a Scenario,
         vessel: &'a Vessel,
         traffic: TrafficParams,
+        run_clear: &'a dyn Fn(Vec2, f64) -> bool,
     ) -> Self {
         Judge {
+            run_clear,
             points,
             cfg: super::colregs::for_ship(
                 &scenario.colregs,
@@ -844,7 +878,8 @@ impl<'a> Judge<'a> {
     /// TCPA ≤ 0, included: the encounter is over), or where holding course one more step
     /// would leave her no alteration to the `sides` she may then take (starboard only for
     /// a crossing ship on the port side, rule 17(c)) that keeps the other at the planner's
-    /// clear distance ([`super::manoeuvre::can_wait_a_step`]: it is then apparent that she
+    /// clear distance and whose straight run keeps clear of the coast
+    /// ([`super::manoeuvre::can_wait_a_step`]: it is then apparent that she
     /// must act); infinite when there is none.
     fn stand_on_trigger_s(&self, i: usize, sides: super::manoeuvre::Sides) -> f64 {
         let tp = self.traffic;
@@ -863,9 +898,9 @@ impl<'a> Judge<'a> {
                         &self.everyone_at(p.t_s),
                         self.cfg.horizon_s,
                         tp.alterations(self.cfg.min_alteration_deg, sides),
-                        // The judge reads the rules in open water: the coast that may
-                        // make the planner act sooner is not weighed here.
-                        |_| true,
+                        // The alterations the coast leaves open, as the planner weighs
+                        // them: beside a coast she must act sooner.
+                        |c| (self.run_clear)(p.position, c),
                     )
             })
             .map_or(f64::INFINITY, |j| self.points[j].t_s)
@@ -1279,7 +1314,8 @@ mod tests {
         // She does cross the other's track (y = 4.1) within the route, at 2652 s, but
         // astern: 5.66 Nm east of the westbound vessel at −3.27.
         let s = scenario(vec![crossing_from_starboard()]);
-        let j = Judge::new(&points, &s, &s.vessels[0], TrafficParams::default());
+        let open = |_: Vec2, _: f64| true;
+        let j = Judge::new(&points, &s, &s.vessels[0], TrafficParams::default(), &open);
         assert_eq!(j.crossed_ahead_s(0, f64::INFINITY), None);
         assert!(points.last().unwrap().position.y > 4.1);
     }
@@ -1348,7 +1384,8 @@ mod tests {
         assert!(close(r.dcpa_nm, 1.35 * 2f64.sqrt(), 1e-9), "{}", r.dcpa_nm);
         let s = scenario(vec![crossing_from_port()]);
         let points = turned(0.0, 990.0, 90.0, 2400.0);
-        let j = Judge::new(&points, &s, &s.vessels[0], TrafficParams::default());
+        let open = |_: Vec2, _: f64| true;
+        let j = Judge::new(&points, &s, &s.vessels[0], TrafficParams::default(), &open);
         assert_eq!(
             j.stand_on_trigger_s(10, super::super::manoeuvre::Sides::Starboard),
             990.0
@@ -1398,6 +1435,29 @@ mod tests {
             }]
         );
         assert!(close(r.dcpa_nm, 1.35, 1e-9), "{}", r.dcpa_nm);
+    }
+
+    /// Beside a coast that leaves her no alteration, a stand-on ship must act at once
+    /// (rule 17(b)): the same turn at 600 s that is early in open water is not early there.
+    #[test]
+    fn the_coast_brings_the_stand_on_trigger_sooner() {
+        let points = turned(0.0, 600.0, 90.0, 2400.0);
+        let s = scenario(vec![crossing_from_port()]);
+        let tp = TrafficParams::default();
+        let open = evaluate_in(&points, &s, &tp, &|_, _| true);
+        assert_eq!(open, evaluate(&points, &s));
+        assert!(matches!(
+            breaches(&open[0])[..],
+            [Breach::StandOnAlteredEarly { t_s: 600.0, .. }]
+        ));
+        let boxed = evaluate_in(&points, &s, &tp, &|_, _| false);
+        assert_eq!(boxed[0].compliance, Compliance::Complied, "{:?}", boxed[0]);
+        let j = Judge::new(&points, &s, &s.vessels[0], tp, &|_, _| false);
+        // From the onset (the point at 300 s), every point is the last chance.
+        assert_eq!(
+            j.stand_on_trigger_s(10, super::super::manoeuvre::Sides::Starboard),
+            300.0
+        );
     }
 
     #[test]
