@@ -492,3 +492,76 @@ fn an_alteration_for_one_ship_is_not_to_port_towards_a_crossing_one() {
         assert!(e.compliance.complied(), "{e:?}");
     }
 }
+
+/// A give-way ship that passed astern of a slow crossing ship and then ran north beside
+/// her, faster, on the course she had altered to: the way back to the goal crossed the
+/// other's track ahead of her within the horizon however far ahead own ship drew (the time
+/// to the track stayed the same), so the encounter was never past and clear and she held
+/// on for 54 Nm on an 18.7 Nm passage (once for 2 776 Nm, to the step limit). Crossing
+/// ahead counts at close quarters only now, and an encounter whose ships open beyond them
+/// is over: she turns for the goal.
+#[test]
+fn a_give_way_ship_resumes_once_the_other_is_past_and_clear() {
+    let s = generated("three-ship+obstacles", 8997838849176845732);
+    let p = planned(&s);
+    let straight = s.ship.position.distance(s.goal.position);
+    let length: f64 = p
+        .points
+        .windows(2)
+        .map(|w| w[0].position.distance(w[1].position))
+        .sum();
+    assert!(
+        length < 2.0 * straight,
+        "{length} Nm for {straight} Nm in a straight line"
+    );
+    let e = &p.encounters[1];
+    assert_eq!(
+        e.encounter,
+        seafield::traffic::colregs::Encounter::CrossingGiveWay
+    );
+    assert!(e.compliance.complied(), "{e:?}");
+}
+
+/// A stand-on ship at 5.1 kn acting alone for a crossing ship at 5.2 kn on her port side
+/// turned 130° to starboard, onto the other's own course, and ran beside her 1.6 Nm off
+/// for 16 h (175 Nm on an 8 Nm passage): once that alteration no longer suited (it never
+/// ends the encounter), none from the course first altered from did, and the least bad of
+/// them, the one alongside, was held. A second alteration from the course held now is
+/// tried then, and she draws away and turns for the goal astern of the other.
+#[test]
+fn an_alteration_that_runs_alongside_the_other_ship_is_not_held() {
+    let s = generated("crossing-stand-on+obstacles", 1458330674759533028);
+    let p = planned(&s);
+    let straight = s.ship.position.distance(s.goal.position);
+    let length: f64 = p
+        .points
+        .windows(2)
+        .map(|w| w[0].position.distance(w[1].position))
+        .sum();
+    assert!(
+        length < 4.0 * straight,
+        "{length} Nm for {straight} Nm in a straight line"
+    );
+    assert!(
+        p.encounters[0].compliance.complied(),
+        "{:?}",
+        p.encounters[0]
+    );
+}
+
+/// Being overtaken beside two islands, own ship acted alone at 28 min, when the islands
+/// left no alteration that would still do if she held on a step longer: the judge read
+/// rule 17(a)(ii)'s trigger in open water and called it early. It weighs the coast as the
+/// planner does now (a straight run of the alteration's course clear of the obstacles).
+#[test]
+fn a_stand_on_ship_beside_a_coast_acts_sooner_and_is_not_early() {
+    let s = generated("being-overtaken+obstacles", 17262337082767831278);
+    let p = planned(&s);
+    let e = &p.encounters[0];
+    assert_eq!(
+        e.encounter,
+        seafield::traffic::colregs::Encounter::BeingOvertaken
+    );
+    assert_eq!(e.first_alteration.map(|a| a.t_s), Some(1680.0));
+    assert!(e.compliance.complied(), "{e:?}");
+}
