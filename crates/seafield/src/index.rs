@@ -8,6 +8,8 @@
 //! # Units
 //! Nm in the local plane.
 
+use std::sync::Arc;
+
 use rstar::{
     AABB, Envelope, ParentNode, PointDistance, RTree, RTreeNode, RTreeObject, SelectionFunction,
 };
@@ -295,9 +297,21 @@ pub fn polygon_contains(
 
 /// The bounding box of one obstacle (of any kind).
 #[derive(Clone, Debug)]
-struct ObstacleBox {
-    obstacle: usize,
-    envelope: AABB<[f64; 2]>,
+pub(crate) struct ObstacleBox {
+    /// Index into the scenario's obstacles.
+    pub(crate) obstacle: usize,
+    pub(crate) envelope: AABB<[f64; 2]>,
+}
+
+impl ObstacleBox {
+    /// The box of obstacle `obstacle`, `o`.
+    pub(crate) fn of(obstacle: usize, o: &Obstacle) -> ObstacleBox {
+        let (lo, hi) = o.bounds();
+        ObstacleBox {
+            obstacle,
+            envelope: AABB::from_corners([lo.x, lo.y], [hi.x, hi.y]),
+        }
+    }
 }
 
 impl RTreeObject for ObstacleBox {
@@ -315,14 +329,18 @@ impl PointDistance for ObstacleBox {
 
 /// The obstacles of a scenario in R-trees: primitives, every obstacle's bounding box, and
 /// the polygons' boxes alone.
+///
+/// The primitives' tree and the polygons' boxes are shared (reference-counted) with the
+/// guides built over the same obstacles ([`crate::guide::GuideChart::from_index`]): a
+/// chart's primitives are bulk-loaded once.
 #[derive(Debug)]
 pub struct ObstacleIndex<'a> {
     obstacles: &'a [Obstacle],
-    primitives: RTree<Primitive>,
+    primitives: Arc<RTree<Primitive>>,
     boxes: RTree<ObstacleBox>,
     /// The polygons' boxes alone, for containment: a field of circles then asks an empty
     /// tree, not one of every circle, whether a point is inside something.
-    polygons: RTree<ObstacleBox>,
+    polygons: Arc<RTree<ObstacleBox>>,
 }
 
 /// The nearest obstacle to something and the clearance to it.
@@ -340,11 +358,7 @@ impl<'a> ObstacleIndex<'a> {
         let mut prims = Vec::new();
         let mut boxes = Vec::new();
         for (i, o) in obstacles.iter().enumerate() {
-            let (lo, hi) = o.bounds();
-            boxes.push(ObstacleBox {
-                obstacle: i,
-                envelope: AABB::from_corners([lo.x, lo.y], [hi.x, hi.y]),
-            });
+            boxes.push(ObstacleBox::of(i, o));
             primitives_of(i, o, &mut prims);
         }
         let polygons = boxes
@@ -354,10 +368,20 @@ impl<'a> ObstacleIndex<'a> {
             .collect();
         ObstacleIndex {
             obstacles,
-            primitives: RTree::bulk_load(prims),
+            primitives: Arc::new(RTree::bulk_load(prims)),
             boxes: RTree::bulk_load(boxes),
-            polygons: RTree::bulk_load(polygons),
+            polygons: Arc::new(RTree::bulk_load(polygons)),
         }
+    }
+
+    /// The obstacles indexed.
+    pub fn obstacles(&self) -> &'a [Obstacle] {
+        self.obstacles
+    }
+
+    /// The primitives' tree and the polygons' boxes, shared.
+    pub(crate) fn shared_trees(&self) -> (Arc<RTree<Primitive>>, Arc<RTree<ObstacleBox>>) {
+        (Arc::clone(&self.primitives), Arc::clone(&self.polygons))
     }
 
     /// True when some primitive comes nearer than `clearance_nm` to segment `a`–`b`

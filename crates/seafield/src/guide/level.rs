@@ -57,7 +57,7 @@ pub(super) struct Level {
 }
 
 impl Level {
-    pub(super) fn build(guide: &Guide, level: usize) -> Level {
+    pub(super) fn build(guide: &Guide<'_>, level: usize) -> Level {
         let c = guide.check;
         let margin = (c * 1e-3 + 1e-12 * guide.scale) / 10f64.powi(level as i32);
         let inflate = c + margin;
@@ -68,7 +68,7 @@ impl Level {
         // Unit vectors of the regular n-gons, shared by the circles with the same n.
         let mut tables: std::collections::HashMap<usize, Vec<Vec2>> =
             std::collections::HashMap::new();
-        for &(center, r) in &guide.circles {
+        for &(center, r) in &guide.shapes().circles {
             let big_r = r + inflate;
             // Vertices at most ~1 % of the clearance beyond the inflated circle.
             let rel = (0.01 * c.max(0.25 * r).max(MIN_CLEARANCE) / big_r).min(0.0086);
@@ -107,7 +107,7 @@ impl Level {
             max_excess = max_excess.max(groups[g].rho - r - c);
         }
         let step = TAU / (24 * refine) as f64;
-        for ring in &guide.rings {
+        for ring in &guide.shapes().rings {
             let n = ring.len();
             let mut vertex_group = vec![NONE; n];
             for i in 0..n {
@@ -184,7 +184,7 @@ impl Level {
         }
     }
 
-    pub(super) fn is_valid(&self, guide: &Guide, n: usize) -> bool {
+    pub(super) fn is_valid(&self, guide: &Guide<'_>, n: usize) -> bool {
         match self.valid[n].load(Ordering::Relaxed) {
             1 => true,
             2 => false,

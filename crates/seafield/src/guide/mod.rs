@@ -67,7 +67,7 @@
 //! Nm in the local plane (x east, y north).
 
 use std::fmt;
-use std::sync::OnceLock;
+use std::sync::{Arc, OnceLock};
 
 use pathfinding::prelude::astar;
 use rstar::{AABB, RTree, RTreeObject};
@@ -85,8 +85,8 @@ use topology::*;
 use visibility::*;
 
 use crate::geometry::Vec2;
-use crate::index::{Primitive, Shape, primitives_of};
-use crate::obstacle::{Obstacle, Polygon};
+use crate::index::{ObstacleBox, ObstacleIndex, Primitive, Shape, primitives_of};
+use crate::obstacle::Obstacle;
 use crate::plan::{Endpoint, UnreachableReason};
 
 /// The answer of the global guide.
@@ -160,38 +160,289 @@ pub struct GuideStats {
     pub edges_queued: usize,
 }
 
+/// The obstacles a guide avoids, with the R-trees of their primitives and polygon boxes:
+/// built once and shared (cheaply cloned) by the guides of every clearance over them, and,
+/// from [`GuideChart::from_index`], with the planner's [`ObstacleIndex`], so that a chart's
+/// primitives are bulk-loaded once per scenario.
+///
+/// The guide's outline (circles and rings) and its list of primitives for the separation
+/// test are made from the obstacles on the first query that needs a graph: a query whose
+/// straight segment is safe costs only the trees.
+#[derive(Clone)]
+pub struct GuideChart<'a> {
+    inner: Arc<ChartInner<'a>>,
+}
+
+struct ChartInner<'a> {
+    obstacles: Obstacles<'a>,
+    /// The obstacles the guide avoids, as indices into `obstacles` in their order (when
+    /// `keep` is `None`: all the finite ones).
+    ids: Vec<usize>,
+    /// For a chart of some of the index's obstacles: which it keeps, by index. The trees
+    /// hold all of them; queries pass over the others.
+    keep: Option<Vec<bool>>,
+    primitives: Arc<RTree<Primitive>>,
+    polygons: Arc<RTree<ObstacleBox>>,
+    /// The first non-finite obstacle, by its position among those kept.
+    invalid: Option<UnreachableReason>,
+    /// The largest coordinate magnitude (at least 1), for rounding slacks.
+    scale: f64,
+    shapes: OnceLock<Shapes>,
+}
+
+/// The obstacles, borrowed (a scenario's) or owned (a local guide's lines near a stall).
+enum Obstacles<'a> {
+    Borrowed(&'a [Obstacle]),
+    Owned(Vec<Obstacle>),
+}
+
+impl std::ops::Deref for Obstacles<'_> {
+    type Target = [Obstacle];
+    fn deref(&self) -> &[Obstacle] {
+        match self {
+            Obstacles::Borrowed(o) => o,
+            Obstacles::Owned(o) => o,
+        }
+    }
+}
+
+/// What the graph and the separation test are made of, by the guide's own obstacle
+/// numbering (position among the chart's kept obstacles).
+struct Shapes {
+    circles: Vec<(Vec2, f64)>,
+    rings: Vec<Vec<Vec2>>,
+    primitives: Vec<Primitive>,
+    /// The rings and polylines among `primitives`, for the separation test.
+    runs: Vec<Run>,
+}
+
+impl fmt::Debug for GuideChart<'_> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.debug_struct("GuideChart")
+            .field("obstacles", &self.inner.ids.len())
+            .field("primitives", &self.inner.primitives.size())
+            .field("shared", &self.inner.keep.is_some())
+            .finish_non_exhaustive()
+    }
+}
+
+fn finite(o: &Obstacle) -> bool {
+    o.vertices().all(|v| v.is_finite())
+        && match o {
+            Obstacle::Circle(c) => c.center.is_finite() && c.radius_nm.is_finite(),
+            _ => true,
+        }
+}
+
+impl<'a> GuideChart<'a> {
+    /// A chart of `obstacles` with trees of its own (non-finite obstacles left out of
+    /// them: every query then answers [`GuidePath::Unreachable`]).
+    pub fn new(obstacles: &'a [Obstacle]) -> GuideChart<'a> {
+        Self::build(Obstacles::Borrowed(obstacles))
+    }
+
+    /// [`GuideChart::new`] of obstacles it keeps.
+    pub fn owned(obstacles: Vec<Obstacle>) -> GuideChart<'a> {
+        Self::build(Obstacles::Owned(obstacles))
+    }
+
+    fn build(obstacles: Obstacles<'a>) -> GuideChart<'a> {
+        let mut prims = Vec::new();
+        let mut boxes = Vec::new();
+        let mut ids = Vec::new();
+        for (i, o) in obstacles.iter().enumerate() {
+            if !finite(o) {
+                continue;
+            }
+            ids.push(i);
+            primitives_of(i, o, &mut prims);
+            if matches!(o, Obstacle::Polygon(_)) {
+                boxes.push(ObstacleBox::of(i, o));
+            }
+        }
+        let invalid = (ids.len() < obstacles.len()).then(|| {
+            let index = (0..obstacles.len())
+                .find(|&i| !finite(&obstacles[i]))
+                .unwrap_or(0);
+            UnreachableReason::NonFiniteObstacle { index }
+        });
+        let scale = scale_of(&obstacles, &ids);
+        GuideChart {
+            inner: Arc::new(ChartInner {
+                obstacles,
+                ids,
+                keep: None,
+                primitives: Arc::new(RTree::bulk_load(prims)),
+                polygons: Arc::new(RTree::bulk_load(boxes)),
+                invalid,
+                scale,
+                shapes: OnceLock::new(),
+            }),
+        }
+    }
+
+    /// The chart of all the obstacles of `index`, sharing its trees: nothing is loaded.
+    /// The obstacles are expected finite (a validated scenario's).
+    pub fn from_index(index: &ObstacleIndex<'a>) -> GuideChart<'a> {
+        let obstacles = index.obstacles();
+        Self::shared(index, (0..obstacles.len()).collect(), None)
+    }
+
+    /// The chart of the obstacles `ids` of `index` (indices into its obstacles, in
+    /// increasing order), sharing its trees: queries pass over the other obstacles'
+    /// primitives, and the answers are those of a guide over these obstacles alone.
+    pub fn from_index_subset(index: &ObstacleIndex<'a>, ids: Vec<usize>) -> GuideChart<'a> {
+        let mut keep = vec![false; index.obstacles().len()];
+        for &i in &ids {
+            keep[i] = true;
+        }
+        Self::shared(index, ids, Some(keep))
+    }
+
+    fn shared(index: &ObstacleIndex<'a>, ids: Vec<usize>, keep: Option<Vec<bool>>) -> Self {
+        let obstacles = index.obstacles();
+        let (primitives, polygons) = index.shared_trees();
+        let invalid = ids
+            .iter()
+            .position(|&i| !finite(&obstacles[i]))
+            .map(|index| UnreachableReason::NonFiniteObstacle { index });
+        let scale = scale_of(obstacles, &ids);
+        GuideChart {
+            inner: Arc::new(ChartInner {
+                obstacles: Obstacles::Borrowed(obstacles),
+                ids,
+                keep,
+                primitives,
+                polygons,
+                invalid,
+                scale,
+                shapes: OnceLock::new(),
+            }),
+        }
+    }
+
+    /// Number of obstacles the guide avoids.
+    pub fn len(&self) -> usize {
+        self.inner.ids.len()
+    }
+
+    /// True when the guide avoids no obstacle.
+    pub fn is_empty(&self) -> bool {
+        self.inner.ids.is_empty()
+    }
+
+    fn kept(&self, obstacle: usize) -> bool {
+        self.inner.keep.as_ref().is_none_or(|k| k[obstacle])
+    }
+}
+
+/// The largest coordinate magnitude of the obstacles `ids` (at least 1).
+fn scale_of(obstacles: &[Obstacle], ids: &[usize]) -> f64 {
+    ids.iter().fold(1.0_f64, |scale, &i| {
+        let (lo, hi) = obstacles[i].bounds();
+        scale
+            .max(lo.x.abs())
+            .max(lo.y.abs())
+            .max(hi.x.abs())
+            .max(hi.y.abs())
+    })
+}
+
+impl ChartInner<'_> {
+    fn shapes(&self) -> &Shapes {
+        self.shapes.get_or_init(|| {
+            let mut circles = Vec::new();
+            let mut rings = Vec::new();
+            let mut primitives = Vec::new();
+            let mut runs = Vec::new();
+            for (i, &id) in self.ids.iter().enumerate() {
+                let o = &self.obstacles[id];
+                if !finite(o) {
+                    continue;
+                }
+                match o {
+                    Obstacle::Circle(c) => {
+                        let r = c.radius_nm.max(0.0);
+                        circles.push((c.center, r));
+                        primitives.push(Primitive {
+                            obstacle: i,
+                            shape: Shape::Circle {
+                                center: c.center,
+                                radius_nm: r,
+                            },
+                        });
+                    }
+                    Obstacle::Polygon(p) => {
+                        let mut start = primitives.len();
+                        for ring in std::iter::once(p).chain(p.holes()) {
+                            let len = ring.vertices().len();
+                            runs.push(Run {
+                                start,
+                                len,
+                                closed: true,
+                            });
+                            start += len;
+                        }
+                        primitives_of(i, o, &mut primitives);
+                        debug_assert_eq!(start, primitives.len());
+                        push_ring(&mut rings, &mut circles, p.vertices().iter().copied());
+                        // A hole's water is inside its ring: walked clockwise, the water is
+                        // on the right as it is outside the outer ring, so its water-side
+                        // convex corners (the polygon's reflex corners) become nodes.
+                        for h in p.holes() {
+                            push_ring(&mut rings, &mut circles, h.vertices().iter().rev().copied());
+                        }
+                    }
+                    Obstacle::Line(l) => {
+                        let pts = l.points();
+                        if pts.len() != 1 {
+                            runs.push(Run {
+                                start: primitives.len(),
+                                len: pts.len() - 1,
+                                closed: false,
+                            });
+                        }
+                        primitives_of(i, o, &mut primitives);
+                        // A zero-width ring, out along the line and back: its ends are
+                        // spikes that turn by π, and each bend is a convex corner on one of
+                        // the passes.
+                        let back = pts.iter().rev().skip(1).take(pts.len().saturating_sub(2));
+                        push_ring(&mut rings, &mut circles, pts.iter().chain(back).copied());
+                    }
+                }
+            }
+            Shapes {
+                circles,
+                rings,
+                primitives,
+                runs,
+            }
+        })
+    }
+}
+
 /// The obstacles prepared for shortest-safe-path queries at one clearance.
 ///
-/// Building it is cheap (`O(n log n)` R-trees). The visibility graph and the separation
-/// test are built on the first query that needs them, then shared by later queries.
-/// `Guide` is `Send + Sync`.
-pub struct Guide {
+/// Building it is cheap: it holds a [`GuideChart`] (the R-trees, built once and shared).
+/// The visibility graph and the separation test are built on the first query that needs
+/// them, then shared by later queries. `Guide` is `Send + Sync`.
+pub struct Guide<'a> {
     clearance: f64,
     /// The clearance every segment is checked against: `clearance`, or a tiny positive
     /// value when it is 0, so that a path never passes through an obstacle.
     check: f64,
     invalid: Option<UnreachableReason>,
-    circles: Vec<(Vec2, f64)>,
-    rings: Vec<Vec<Vec2>>,
-    /// The polygons with their index among the obstacles (their primitives' `obstacle`).
-    polygons: Vec<(usize, Polygon)>,
-    polygon_tree: RTree<BoxEntry>,
-    primitives: Vec<Primitive>,
-    /// The rings and polylines among `primitives`, for the separation test.
-    runs: Vec<Run>,
-    primitive_tree: RTree<Primitive>,
+    chart: GuideChart<'a>,
     scale: f64,
     topology: OnceLock<Topology>,
     levels: [OnceLock<Level>; LEVELS],
 }
 
-impl fmt::Debug for Guide {
+impl fmt::Debug for Guide<'_> {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         f.debug_struct("Guide")
             .field("clearance_nm", &self.clearance)
-            .field("circles", &self.circles.len())
-            .field("polygons", &self.polygons.len())
-            .field("primitives", &self.primitives.len())
+            .field("chart", &self.chart)
             .field("invalid", &self.invalid)
             .finish_non_exhaustive()
     }
@@ -214,109 +465,43 @@ pub(super) fn check_clearance(c: f64) -> f64 {
     if c > 0.0 { c } else { MIN_CLEARANCE }
 }
 
-impl Guide {
-    /// Prepares `obstacles` for paths keeping at least `clearance_nm` from them.
+impl<'a> Guide<'a> {
+    /// Prepares `obstacles` for paths keeping at least `clearance_nm` from them (a chart
+    /// of their own: [`GuideChart::new`]).
     ///
     /// Polygons are expected to be valid (see [`crate::Scenario::validate`]). A non-finite
     /// obstacle or clearance makes every query answer [`GuidePath::Unreachable`].
-    pub fn new(obstacles: &[Obstacle], clearance_nm: f64) -> Guide {
+    pub fn new(obstacles: &'a [Obstacle], clearance_nm: f64) -> Guide<'a> {
+        Guide::on(GuideChart::new(obstacles), clearance_nm)
+    }
+
+    /// A guide over `chart` (shared, not copied) keeping at least `clearance_nm`.
+    pub fn on(chart: GuideChart<'a>, clearance_nm: f64) -> Guide<'a> {
         let mut invalid = None;
         if !(clearance_nm.is_finite() && clearance_nm >= 0.0) {
             invalid = Some(UnreachableReason::InvalidClearance { clearance_nm });
         }
-        let mut circles = Vec::new();
-        let mut rings = Vec::new();
-        let mut polygons = Vec::new();
-        let mut primitives = Vec::new();
-        let mut runs = Vec::new();
-        let mut boxes = Vec::new();
-        let mut scale: f64 = 1.0;
-        for (i, o) in obstacles.iter().enumerate() {
-            let (lo, hi) = o.bounds();
-            let finite = o.vertices().all(|v| v.is_finite())
-                && match o {
-                    Obstacle::Circle(c) => c.center.is_finite() && c.radius_nm.is_finite(),
-                    _ => true,
-                };
-            if !finite {
-                invalid.get_or_insert(UnreachableReason::NonFiniteObstacle { index: i });
-                continue;
-            }
-            scale = scale
-                .max(lo.x.abs())
-                .max(lo.y.abs())
-                .max(hi.x.abs())
-                .max(hi.y.abs());
-            match o {
-                Obstacle::Circle(c) => {
-                    let r = c.radius_nm.max(0.0);
-                    circles.push((c.center, r));
-                    primitives.push(Primitive {
-                        obstacle: i,
-                        shape: Shape::Circle {
-                            center: c.center,
-                            radius_nm: r,
-                        },
-                    });
-                }
-                Obstacle::Polygon(p) => {
-                    let mut start = primitives.len();
-                    for ring in std::iter::once(p).chain(p.holes()) {
-                        let len = ring.vertices().len();
-                        runs.push(Run {
-                            start,
-                            len,
-                            closed: true,
-                        });
-                        start += len;
-                    }
-                    primitives_of(i, o, &mut primitives);
-                    debug_assert_eq!(start, primitives.len());
-                    boxes.push(BoxEntry {
-                        envelope: AABB::from_corners([lo.x, lo.y], [hi.x, hi.y]),
-                        id: polygons.len() as u32,
-                    });
-                    polygons.push((i, p.clone()));
-                    push_ring(&mut rings, &mut circles, p.vertices().iter().copied());
-                    // A hole's water is inside its ring: walked clockwise, the water is on
-                    // the right as it is outside the outer ring, so its water-side convex
-                    // corners (the polygon's reflex corners) become nodes.
-                    for h in p.holes() {
-                        push_ring(&mut rings, &mut circles, h.vertices().iter().rev().copied());
-                    }
-                }
-                Obstacle::Line(l) => {
-                    let pts = l.points();
-                    if pts.len() != 1 {
-                        runs.push(Run {
-                            start: primitives.len(),
-                            len: pts.len() - 1,
-                            closed: false,
-                        });
-                    }
-                    primitives_of(i, o, &mut primitives);
-                    // A zero-width ring, out along the line and back: its ends are spikes
-                    // that turn by π, and each bend is a convex corner on one of the passes.
-                    let back = pts.iter().rev().skip(1).take(pts.len().saturating_sub(2));
-                    push_ring(&mut rings, &mut circles, pts.iter().chain(back).copied());
-                }
-            }
+        if let Some(reason) = &chart.inner.invalid {
+            invalid.get_or_insert(reason.clone());
         }
         Guide {
             clearance: clearance_nm,
             check: check_clearance(clearance_nm),
             invalid,
-            circles,
-            rings,
-            polygons,
-            polygon_tree: RTree::bulk_load(boxes),
-            primitive_tree: RTree::bulk_load(primitives.clone()),
-            primitives,
-            runs,
-            scale,
+            scale: chart.inner.scale,
+            chart,
             topology: OnceLock::new(),
             levels: std::array::from_fn(|_| OnceLock::new()),
         }
+    }
+
+    /// The chart the guide avoids.
+    pub fn chart(&self) -> &GuideChart<'a> {
+        &self.chart
+    }
+
+    fn shapes(&self) -> &Shapes {
+        self.chart.inner.shapes()
     }
 
     /// The clearance the guide keeps, Nm.
@@ -346,7 +531,7 @@ impl Guide {
                     stats,
                 );
             }
-            let cl = self.clearance_at(p);
+            let cl = self.clearance_below(p, self.check);
             if cl < self.check {
                 return (
                     unreachable(UnreachableReason::EndTooClose {
@@ -403,7 +588,9 @@ impl Guide {
         if self.invalid.is_some() || !start.is_finite() || !goal.is_finite() {
             return None;
         }
-        if self.clearance_at(start) < self.check || self.clearance_at(goal) < self.check {
+        if self.clearance_below(start, self.check) < self.check
+            || self.clearance_below(goal, self.check) < self.check
+        {
             return None;
         }
         if self.segment_clear(start, goal) {
@@ -415,24 +602,40 @@ impl Guide {
         (crate::geometry::polyline_length_nm(&points) <= bound_nm).then_some(points)
     }
 
-    /// Clearance of point `p` from the nearest obstacle, Nm (0 inside).
-    fn clearance_at(&self, p: Vec2) -> f64 {
+    /// Clearance of point `p` from the nearest obstacle, Nm (0 inside), when it is below
+    /// `bound`; otherwise some value at least `bound` (infinity). Only the primitives
+    /// within `bound` are looked at, so that a chart shared with other obstacles needs no
+    /// nearest-neighbour search past them.
+    fn clearance_below(&self, p: Vec2, bound: f64) -> f64 {
         if self.inside_polygon(p) {
             return 0.0;
         }
-        self.primitive_tree
-            .nearest_neighbor(&[p.x, p.y])
-            .map_or(f64::INFINITY, |q| q.nearest(p).clearance_nm)
+        // A clearance below the bound has its square at most the bound's (rounding is
+        // monotone), so the query finds it.
+        self.chart
+            .inner
+            .primitives
+            .locate_within_distance([p.x, p.y], bound * bound)
+            .filter(|q| self.chart.kept(q.obstacle))
+            .map(|q| q.nearest(p).clearance_nm)
+            .fold(f64::INFINITY, f64::min)
     }
 
     fn inside_polygon(&self, p: Vec2) -> bool {
-        self.polygon_tree
+        let chart = &*self.chart.inner;
+        chart
+            .polygons
             .locate_in_envelope_intersecting(&AABB::from_point([p.x, p.y]))
             .any(|b| {
-                let (i, poly) = &self.polygons[b.id as usize];
+                if !self.chart.kept(b.obstacle) {
+                    return false;
+                }
+                let Obstacle::Polygon(poly) = &chart.obstacles[b.obstacle] else {
+                    return false;
+                };
                 crate::index::polygon_contains(
-                    &self.primitive_tree,
-                    *i,
+                    &chart.primitives,
+                    b.obstacle,
                     poly,
                     b.envelope.upper()[0],
                     p,
@@ -442,10 +645,12 @@ impl Guide {
 
     /// True when no obstacle is within `distance` of point `p` (nor contains it).
     fn point_clear(&self, p: Vec2, distance: f64) -> bool {
-        self.primitive_tree
+        !self
+            .chart
+            .inner
+            .primitives
             .locate_within_distance([p.x, p.y], distance * distance)
-            .next()
-            .is_none()
+            .any(|q| self.chart.kept(q.obstacle))
             && !self.inside_polygon(p)
     }
 
@@ -458,16 +663,21 @@ impl Guide {
             b,
             clearance: self.check,
             slack: 1e-9 * self.scale,
+            keep: self.chart.inner.keep.as_deref(),
         };
-        self.primitive_tree
+        self.chart
+            .inner
+            .primitives
             .locate_with_selection_function(sel)
             .next()
             .is_none()
     }
 
     fn topology(&self) -> &Topology {
-        self.topology
-            .get_or_init(|| Topology::new(&self.primitives, &self.runs, self.check, self.scale))
+        self.topology.get_or_init(|| {
+            let shapes = self.shapes();
+            Topology::new(&shapes.primitives, &shapes.runs, self.check, self.scale)
+        })
     }
 
     /// Drops every waypoint whose neighbours see each other safely.
@@ -499,7 +709,9 @@ impl Guide {
         limit_nm: f64,
         stats: &mut GuideStats,
     ) -> Option<Vec<Vec2>> {
-        let depth = |p: Vec2| 2.0 * (self.check + level.max_excess - self.clearance_at(p)).max(0.0);
+        // Only a clearance below `check + max_excess` gives a depth.
+        let deep = self.check + level.max_excess;
+        let depth = |p: Vec2| 2.0 * (deep - self.clearance_below(p, deep)).max(0.0);
         let scale = self
             .scale
             .max(start.x.abs())

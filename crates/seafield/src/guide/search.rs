@@ -22,7 +22,7 @@ pub(super) fn node_of(id: u32) -> usize {
 }
 
 pub(super) struct Search<'g> {
-    pub(super) guide: &'g Guide,
+    pub(super) guide: &'g Guide<'g>,
     pub(super) level: &'g Level,
     pub(super) start: Vec2,
     pub(super) goal: Vec2,

@@ -1,7 +1,7 @@
 //! Tests of the guide.
 
 use super::*;
-use crate::obstacle::Circle;
+use crate::obstacle::{Circle, Polygon};
 use std::f64::consts::{PI, TAU};
 
 fn circle(x: f64, y: f64, r: f64) -> Obstacle {
@@ -545,8 +545,8 @@ fn touching_within_rounding_is_not_a_barrier_but_the_gap_stays_closed() {
 
 /// The separation test over every overlapping pair, as it was before pairs close along a
 /// ring were left out: the reference for the faster one.
-fn topology_all_pairs(guide: &Guide) -> Topology {
-    let prims = &guide.primitives;
+fn topology_all_pairs(guide: &Guide<'_>) -> Topology {
+    let prims = &guide.shapes().primitives;
     let reach = 2.0 * guide.check;
     let slack = (1e-9 * reach + 1e-13 * guide.scale).min(0.5 * reach);
     let mut pairs = Vec::new();
@@ -656,7 +656,9 @@ fn leaving_out_pairs_close_along_a_ring_changes_no_separation() {
             } else if pick < 0.6 {
                 p = neck + Vec2::new(rng(&mut s) - 0.5, rng(&mut s) - 0.5) * 0.5;
             }
-            if guide.clearance_at(p) < guide.check || guide.clearance_at(q) < guide.check {
+            if guide.clearance_below(p, guide.check) < guide.check
+                || guide.clearance_below(q, guide.check) < guide.check
+            {
                 continue;
             }
             let fast = guide.topology().separates(p, q);
@@ -726,4 +728,99 @@ fn a_search_within_a_length_finds_the_same_path_or_none() {
             .path_within_length(Vec2::new(0.4, 4.0), g, 100.0)
             .is_none()
     );
+}
+
+/// A field of every kind of obstacle for the shared-chart tests: wavy islands (one with a
+/// lagoon), circles and lines, some of them close enough to pinch passages shut.
+fn mixed_field(s: &mut u64, case: usize) -> Vec<Obstacle> {
+    let mut obs = Vec::new();
+    for k in 0..4 {
+        let c = Vec2::new(rng(s) * 30.0, rng(s) * 30.0);
+        let n = if k == 0 { 300 } else { 20 + 30 * k };
+        let ring = wavy_island(c, 1.0 + rng(s) * 3.0, n, (case * 5 + k) as u64);
+        obs.push(Obstacle::Polygon(Polygon::new(ring)));
+    }
+    let atoll = Vec2::new(rng(s) * 30.0, rng(s) * 30.0);
+    obs.push(Obstacle::Polygon(Polygon::with_holes(
+        wavy_island(atoll, 5.0, 120, case as u64),
+        vec![wavy_island(atoll, 3.0, 90, case as u64 + 50)],
+    )));
+    for _ in 0..12 {
+        obs.push(circle(rng(s) * 30.0, rng(s) * 30.0, 0.2 + rng(s)));
+    }
+    for _ in 0..4 {
+        let a = Vec2::new(rng(s) * 30.0, rng(s) * 30.0);
+        obs.push(Obstacle::Line(crate::obstacle::Polyline::new(
+            (0..6)
+                .map(|k| a + Vec2::new(k as f64 * 0.6, (k as f64).cos() * 0.7))
+                .collect(),
+        )));
+    }
+    obs
+}
+
+/// A guide over the planner's index (all of it, or some of its obstacles) answers as a
+/// guide with trees of its own over the same obstacles: the same paths point for point,
+/// the same proofs, the same search statistics. Queries over the shared trees pass over
+/// the obstacles left out, however near.
+#[test]
+fn a_guide_on_a_shared_index_answers_as_one_with_its_own_trees() {
+    let mut s = 11u64;
+    let (mut paths, mut unreachable, mut searched) = (0, 0, 0);
+    for case in 0..10 {
+        let obs = mixed_field(&mut s, case);
+        let index = ObstacleIndex::new(&obs);
+        let ids: Vec<usize> = (0..obs.len()).filter(|_| rng(&mut s) < 0.6).collect();
+        let subset: Vec<Obstacle> = ids.iter().map(|&i| obs[i].clone()).collect();
+        let c = 0.3 + 0.7 * rng(&mut s);
+        let own_all = Guide::new(&obs, c);
+        let shared_all = Guide::on(GuideChart::from_index(&index), c);
+        let own_some = Guide::new(&subset, c);
+        let shared_some = Guide::on(GuideChart::from_index_subset(&index, ids.clone()), c);
+        assert_eq!(shared_some.chart().len(), ids.len());
+        for _ in 0..25 {
+            let p = Vec2::new(rng(&mut s) * 36.0 - 3.0, rng(&mut s) * 36.0 - 3.0);
+            let q = Vec2::new(rng(&mut s) * 36.0 - 3.0, rng(&mut s) * 36.0 - 3.0);
+            for (own, shared) in [(&own_all, &shared_all), (&own_some, &shared_some)] {
+                let (a, sa) = own.path_with_stats(p, q);
+                let (b, sb) = shared.path_with_stats(p, q);
+                assert_eq!(a, b, "case {case}: {p:?} → {q:?}");
+                assert_eq!(sa, sb, "case {case}: {p:?} → {q:?}");
+                let bound = p.distance(q) * 1.2;
+                assert_eq!(
+                    own.path_within_length(p, q, bound),
+                    shared.path_within_length(p, q, bound),
+                    "case {case}: {p:?} → {q:?}"
+                );
+                match a {
+                    GuidePath::Path(_) => paths += 1,
+                    GuidePath::Unreachable { .. } => unreachable += 1,
+                }
+                searched += usize::from(sa.level.is_some());
+            }
+        }
+    }
+    assert!(
+        paths > 100 && unreachable > 50 && searched > 50,
+        "{paths} paths, {unreachable} unreachable, {searched} searched"
+    );
+}
+
+/// A chart from the index shares its trees (nothing is bulk-loaded again), and so do the
+/// guides of every clearance over one chart.
+#[test]
+fn a_chart_from_the_index_shares_its_trees() {
+    let mut s = 3u64;
+    let obs = mixed_field(&mut s, 0);
+    let index = ObstacleIndex::new(&obs);
+    let (prims, polys) = index.shared_trees();
+    let chart = GuideChart::from_index_subset(&index, vec![0, 2, 5]);
+    let (g1, g2) = (Guide::on(chart.clone(), 1.0), Guide::on(chart, 0.5));
+    for g in [&g1, &g2] {
+        assert!(Arc::ptr_eq(&g.chart.inner.primitives, &prims));
+        assert!(Arc::ptr_eq(&g.chart.inner.polygons, &polys));
+    }
+    assert!(Arc::ptr_eq(&g1.chart.inner, &g2.chart.inner));
+    // The index's tree, the two clones and the chart's.
+    assert_eq!(Arc::strong_count(&prims), 3);
 }

@@ -9,15 +9,17 @@ use super::*;
 use crate::geometry::{Vec2, closest_on_segment, segment_meets_box, segments_intersect};
 use crate::index::{Primitive, Shape};
 
-/// Selects the primitives closer than `clearance` to segment `a`–`b`.
-pub(super) struct SegmentNear {
+/// Selects the primitives closer than `clearance` to segment `a`–`b` (of the obstacles
+/// kept, when the tree is shared with others).
+pub(super) struct SegmentNear<'k> {
     pub(super) a: Vec2,
     pub(super) b: Vec2,
     pub(super) clearance: f64,
     pub(super) slack: f64,
+    pub(super) keep: Option<&'k [bool]>,
 }
 
-impl SegmentNear {
+impl SegmentNear<'_> {
     pub(super) fn near_box(&self, env: &AABB<[f64; 2]>) -> bool {
         let grow = self.clearance + self.slack;
         let (lo, hi) = (env.lower(), env.upper());
@@ -30,12 +32,12 @@ impl SegmentNear {
     }
 }
 
-impl SelectionFunction<Primitive> for SegmentNear {
+impl SelectionFunction<Primitive> for SegmentNear<'_> {
     fn should_unpack_parent(&self, envelope: &AABB<[f64; 2]>) -> bool {
         self.near_box(envelope)
     }
     fn should_unpack_leaf(&self, leaf: &Primitive) -> bool {
-        if !self.near_box(&leaf.envelope()) {
+        if self.keep.is_some_and(|k| !k[leaf.obstacle]) || !self.near_box(&leaf.envelope()) {
             return false;
         }
         // Squared distances decide clear cases; the band around the threshold is left to

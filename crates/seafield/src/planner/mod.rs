@@ -62,7 +62,7 @@ use std::collections::VecDeque;
 
 use crate::field::FieldParams;
 use crate::geometry::Vec2;
-use crate::guide::{Guide, GuidePath};
+use crate::guide::{Guide, GuideChart, GuidePath};
 use crate::hazard::{Hazard, MovingVessel};
 use crate::index::{ObstacleIndex, Primitive};
 use crate::model::{EscapeStrategy, Scenario, ValidationError};
@@ -96,7 +96,7 @@ pub struct Planner<'a> {
     /// Longest straight run, in steps, that may lead to a safe orbit (turn-limited only).
     straight_run: usize,
     /// The global guide's graph, built on first use: plain open-water routes never need it.
-    guide: std::sync::OnceLock<Guides>,
+    guide: std::sync::OnceLock<Guides<'a>>,
     /// Radius of the local guide built at a stall, Nm.
     local_radius_nm: f64,
     /// The scenario's `length_scale`: how much lengths at sea scale shrink for it.
@@ -198,7 +198,7 @@ impl<'a> Planner<'a> {
 
     /// The guide over the obstacles within the local radius of `center`: cheap to build
     /// among thousands of obstacles, and enough to get out of the trap at hand.
-    fn local_guide(&self, center: Vec2) -> Guides {
+    fn local_guide(&self, center: Vec2) -> Guides<'a> {
         let mut prims = Vec::new();
         self.index
             .primitives_near(center, self.local_radius_nm, &mut prims);
@@ -231,7 +231,7 @@ impl<'a> Planner<'a> {
                 _ => obstacles.push(o.clone()),
             }
         }
-        self.guides(&obstacles)
+        self.guides(GuideChart::owned(obstacles))
     }
 
     /// The guides over `obstacles`, from the widest clearance to the narrowest, each built
@@ -242,7 +242,9 @@ impl<'a> Planner<'a> {
     /// 3. a hair less ([`PlannerOptions::guide_slack`]), so that a point of a route at
     ///    exactly the safety distance is never inside the guide's inflated shapes. Its
     ///    "unreachable" is the proof that no route keeps the safety distance.
-    fn guides(&self, obstacles: &[crate::obstacle::Obstacle]) -> Guides {
+    ///
+    /// The guides share `chart` (its trees are built once, or are the planner's index's).
+    fn guides(&self, chart: GuideChart<'a>) -> Guides<'a> {
         let s = self.safety_nm();
         let mut clearances = Vec::with_capacity(3);
         if self.orbit_radius_nm > 0.0 {
@@ -254,7 +256,7 @@ impl<'a> Planner<'a> {
             safety_nm: s,
             length_scale: self.length_scale,
             wide_detour: self.options.wide_detour,
-            obstacles: obstacles.to_vec(),
+            chart,
             levels: clearances
                 .into_iter()
                 .map(|c| (c, std::sync::OnceLock::new()))
@@ -262,9 +264,9 @@ impl<'a> Planner<'a> {
         }
     }
 
-    fn guide(&self) -> &Guides {
+    fn guide(&self) -> &Guides<'a> {
         self.guide
-            .get_or_init(|| self.guides(&self.scenario.obstacles))
+            .get_or_init(|| self.guides(GuideChart::from_index(&self.index)))
     }
 
     /// The shortest safe path from the start to the goal (the global guide): the reference
@@ -332,7 +334,8 @@ impl<'a> Planner<'a> {
         // wider one's.
         let narrow = self.corridor_obstacles(bounds[0])?;
         if narrow.len() < wide.len() {
-            let guide = Guide::new(&narrow, self.safety_nm());
+            let chart = GuideChart::from_index_subset(&self.index, narrow);
+            let guide = Guide::on(chart, self.safety_nm());
             if let Some(p) = guide.path_within_length(s, g, bounds[0]) {
                 return Some(p);
             }
@@ -340,10 +343,10 @@ impl<'a> Planner<'a> {
         // The whole guide's narrow answer comes from the safety distance's level whenever
         // that has a path (see `Guides::path_within`); the bounded search builds that
         // level's graph, which the unbounded one after it reuses.
-        let guides = self.guides(&wide);
+        let guides = self.guides(GuideChart::from_index_subset(&self.index, wide));
         let k = usize::from(guides.levels.len() > 2);
         let (c, level) = &guides.levels[k];
-        let at_safety = level.get_or_init(|| Guide::new(&guides.obstacles, *c));
+        let at_safety = level.get_or_init(|| Guide::on(guides.chart.clone(), *c));
         if let Some(p) = at_safety.path_within_length(s, g, bounds[1]) {
             return Some(p);
         }
@@ -356,8 +359,8 @@ impl<'a> Planner<'a> {
     /// The obstacles that may matter to a safe path from the start to the target no longer
     /// than `bound_nm`: those whose bounding box, widened by the safety distance, comes
     /// near the ellipse of the points whose distances to the two add up to `bound_nm`.
-    /// `None` when the start is the target.
-    fn corridor_obstacles(&self, bound_nm: f64) -> Option<Vec<Obstacle>> {
+    /// `None` when the start is the target. The obstacles by their indices, in order.
+    fn corridor_obstacles(&self, bound_nm: f64) -> Option<Vec<usize>> {
         let (s, g) = (self.scenario.ship.position, self.target);
         let normal = (g - s).normalized()?.perp();
         let half = 0.5 * s.distance(g);
@@ -369,7 +372,8 @@ impl<'a> Planner<'a> {
             .scenario
             .obstacles
             .iter()
-            .filter(|o| {
+            .enumerate()
+            .filter(|(_, o)| {
                 let (lo, hi) = o.bounds();
                 let (min, max) = [lo, Vec2::new(lo.x, hi.y), hi, Vec2::new(hi.x, lo.y)]
                     .iter()
@@ -384,7 +388,7 @@ impl<'a> Planner<'a> {
                 };
                 across <= reach
             })
-            .cloned()
+            .map(|(i, _)| i)
             .collect();
         Some(near)
     }
@@ -533,17 +537,17 @@ fn length_scale(scenario: &Scenario) -> f64 {
 
 /// The guides of a set of obstacles at decreasing clearances: see [`Planner::guides`].
 #[derive(Debug)]
-struct Guides {
+struct Guides<'a> {
     safety_nm: f64,
     /// The scenario's `length_scale`, for the wide guide's detour.
     length_scale: f64,
     /// [`PlannerOptions::wide_detour`].
     wide_detour: f64,
-    obstacles: Vec<crate::obstacle::Obstacle>,
-    levels: Vec<(f64, std::sync::OnceLock<Guide>)>,
+    chart: GuideChart<'a>,
+    levels: Vec<(f64, std::sync::OnceLock<Guide<'a>>)>,
 }
 
-impl Guides {
+impl Guides<'_> {
     /// The path of the widest guide that has one (see [`Prefer::Auto`]), else the
     /// narrowest guide's answer.
     fn path(&self, from: Vec2, to: Vec2) -> GuidePath {
@@ -555,7 +559,7 @@ impl Guides {
         let has_wide = self.levels.len() > 2;
         let level = |k: usize| {
             let (c, g) = &self.levels[k];
-            g.get_or_init(|| Guide::new(&self.obstacles, *c))
+            g.get_or_init(|| Guide::on(self.chart.clone(), *c))
                 .path(from, to)
         };
         if has_wide && prefer != Prefer::Narrow {
