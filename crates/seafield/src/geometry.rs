@@ -193,6 +193,53 @@ pub fn segment_segment_distance(a: Vec2, b: Vec2, c: Vec2, d: Vec2) -> f64 {
         .min(point_segment_distance(d, a, b))
 }
 
+/// The Douglas–Peucker simplification of `points` (a polyline, or a ring when `closed`):
+/// a subset of its vertices, in order, such that every vertex left out lies within
+/// `tolerance_nm` of the simplified line between the kept ones on either side of it (so
+/// each dropped stretch lies within the tolerance of its chord: the two lines are within
+/// the tolerance of each other, both ways). The ends of a polyline are kept; a ring is
+/// split at its first vertex and the vertex half way round, which are kept.
+pub fn simplify(points: &[Vec2], tolerance_nm: f64, closed: bool) -> Vec<Vec2> {
+    let n = points.len();
+    if n <= 2 || !(tolerance_nm >= 0.0) {
+        return points.to_vec();
+    }
+    let mut keep = vec![false; n];
+    let mut stack = Vec::new();
+    // A ring is walked as the polyline back to its first vertex.
+    let at = |i: usize| points[i % n];
+    let last = if closed { n } else { n - 1 };
+    if closed {
+        stack.push((0, n / 2));
+        stack.push((n / 2, n));
+    } else {
+        stack.push((0, last));
+    }
+    keep[0] = true;
+    keep[if closed { n / 2 } else { n - 1 }] = true;
+    while let Some((i, j)) = stack.pop() {
+        let (a, b) = (at(i), at(j));
+        let mut far = (0.0, 0);
+        for k in i + 1..j {
+            let d = point_segment_distance(at(k), a, b);
+            if d > far.0 {
+                far = (d, k);
+            }
+        }
+        if far.0 > tolerance_nm {
+            keep[far.1] = true;
+            stack.push((i, far.1));
+            stack.push((far.1, j));
+        }
+    }
+    points
+        .iter()
+        .zip(&keep)
+        .filter(|(_, k)| **k)
+        .map(|(p, _)| *p)
+        .collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -253,5 +300,41 @@ mod tests {
         );
         assert!(segments_intersect(a, b, c, d));
         assert_eq!(segment_segment_distance(a, b, c, d), 0.0);
+    }
+
+    /// Every vertex left out is within the tolerance of the simplified line, the ends
+    /// (a ring's first and half-way vertex) are kept, and a wavy line loses most vertices.
+    #[test]
+    fn simplify_keeps_every_dropped_vertex_within_the_tolerance() {
+        for closed in [false, true] {
+            let pts: Vec<Vec2> = (0..2000)
+                .map(|k| {
+                    let t = k as f64 * 0.01;
+                    Vec2::new(t, (7.0 * t).sin() * 0.3 + (131.0 * t).sin() * 0.004)
+                })
+                .collect();
+            let tol = 0.01;
+            let s = simplify(&pts, tol, closed);
+            assert!(s.len() < 300 && s.len() > 10, "{}", s.len());
+            assert_eq!(s[0], pts[0]);
+            let end = if closed { pts[1000] } else { pts[1999] };
+            assert!(s.contains(&end));
+            let lines: Vec<(Vec2, Vec2)> = s
+                .windows(2)
+                .map(|w| (w[0], w[1]))
+                .chain(closed.then(|| (s[s.len() - 1], s[0])))
+                .collect();
+            for p in &pts {
+                let d = lines
+                    .iter()
+                    .map(|&(a, b)| point_segment_distance(*p, a, b))
+                    .fold(f64::INFINITY, f64::min);
+                assert!(d <= tol, "{p:?} {d}");
+            }
+        }
+        assert_eq!(
+            simplify(&[Vec2::ZERO, Vec2::new(1.0, 0.0)], 0.1, false).len(),
+            2
+        );
     }
 }

@@ -57,7 +57,15 @@ pub(super) struct Level {
 }
 
 impl Level {
-    pub(super) fn build(guide: &Guide<'_>, level: usize) -> Level {
+    /// The nodes of `shapes` at approximation `level`; the rings' corners circumscribe
+    /// the clearance plus `ring_excess` (the tolerance of a coarse outline, whose rings
+    /// are that near the true ones: see [`GuideChart::coarse`]).
+    pub(super) fn build(
+        guide: &Guide<'_>,
+        shapes: &Shapes,
+        level: usize,
+        ring_excess: f64,
+    ) -> Level {
         let c = guide.check;
         let margin = (c * 1e-3 + 1e-12 * guide.scale) / 10f64.powi(level as i32);
         let inflate = c + margin;
@@ -68,7 +76,7 @@ impl Level {
         // Unit vectors of the regular n-gons, shared by the circles with the same n.
         let mut tables: std::collections::HashMap<usize, Vec<Vec2>> =
             std::collections::HashMap::new();
-        for &(center, r) in &guide.shapes().circles {
+        for &(center, r) in &shapes.circles {
             let big_r = r + inflate;
             // Vertices at most ~1 % of the clearance beyond the inflated circle.
             let rel = (0.01 * c.max(0.25 * r).max(MIN_CLEARANCE) / big_r).min(0.0086);
@@ -107,7 +115,7 @@ impl Level {
             max_excess = max_excess.max(groups[g].rho - r - c);
         }
         let step = TAU / (24 * refine) as f64;
-        for ring in &guide.shapes().rings {
+        for ring in &shapes.rings {
             let n = ring.len();
             let mut vertex_group = vec![NONE; n];
             for i in 0..n {
@@ -130,7 +138,7 @@ impl Level {
                     &mut groups,
                     &mut nodes,
                     v,
-                    inflate,
+                    inflate + ring_excess,
                     alpha0,
                     turn / k as f64,
                     k,

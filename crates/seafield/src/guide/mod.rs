@@ -158,6 +158,8 @@ pub struct GuideStats {
     pub edge_checks: usize,
     /// Candidate edges queued (before their exact check), over all levels tried.
     pub edges_queued: usize,
+    /// The path came from the coarse outline's graph ([`GuideChart::coarse`]).
+    pub coarse: bool,
 }
 
 /// The obstacles a guide avoids, with the R-trees of their primitives and polygon boxes:
@@ -187,6 +189,16 @@ struct ChartInner<'a> {
     invalid: Option<UnreachableReason>,
     /// The largest coordinate magnitude (at least 1), for rounding slacks.
     scale: f64,
+    shapes: OnceLock<Shapes>,
+    coarse: Option<Coarse>,
+}
+
+/// A coarser outline of the large obstacles for a first search ([`GuideChart::coarse`]).
+struct Coarse {
+    /// How far the outline may be from the obstacles' boundaries, Nm.
+    tolerance: f64,
+    /// Obstacles of more edges than this are simplified.
+    min_edges: usize,
     shapes: OnceLock<Shapes>,
 }
 
@@ -277,6 +289,7 @@ impl<'a> GuideChart<'a> {
                 invalid,
                 scale,
                 shapes: OnceLock::new(),
+                coarse: None,
             }),
         }
     }
@@ -317,6 +330,7 @@ impl<'a> GuideChart<'a> {
                 invalid,
                 scale,
                 shapes: OnceLock::new(),
+                coarse: None,
             }),
         }
     }
@@ -331,8 +345,48 @@ impl<'a> GuideChart<'a> {
         self.inner.ids.is_empty()
     }
 
+    /// The chart with a coarse outline for a first search: every obstacle of more than
+    /// `min_edges` edges (a coast) is outlined by its Douglas–Peucker simplification
+    /// within `tolerance_nm` ([`crate::geometry::simplify`]), inflated by the clearance
+    /// plus the tolerance, so that the outline still lies outside the true inflated
+    /// obstacles. The graph's nodes then number in proportion to the coast's shape, not
+    /// to its vertices (a coast of 10⁶ vertices gives thousands). Only the nodes come from
+    /// it: every node and edge is still checked exactly against the true primitives, so a
+    /// path found is exactly safe. When the coarse graph has no path (a passage narrower
+    /// than the tolerance allows), the exact graph and the separation test answer as
+    /// without it, so "unreachable" stays a proof. A chart with no such obstacle, or one
+    /// already shared with a guide, is returned as it is.
+    pub fn coarse(mut self, tolerance_nm: f64, min_edges: usize) -> GuideChart<'a> {
+        if !(tolerance_nm > 0.0 && tolerance_nm.is_finite()) {
+            return self;
+        }
+        if let Some(inner) = Arc::get_mut(&mut self.inner) {
+            let big = inner
+                .ids
+                .iter()
+                .any(|&i| edges_of(&inner.obstacles[i]) > min_edges);
+            if big {
+                inner.coarse = Some(Coarse {
+                    tolerance: tolerance_nm,
+                    min_edges,
+                    shapes: OnceLock::new(),
+                });
+            }
+        }
+        self
+    }
+
     fn kept(&self, obstacle: usize) -> bool {
         self.inner.keep.as_ref().is_none_or(|k| k[obstacle])
+    }
+}
+
+/// Number of boundary edges (segments) of an obstacle; 0 for a circle.
+fn edges_of(o: &Obstacle) -> usize {
+    match o {
+        Obstacle::Circle(_) => 0,
+        Obstacle::Polygon(p) => p.edge_count(),
+        Obstacle::Line(l) => l.points().len().saturating_sub(1),
     }
 }
 
@@ -350,29 +404,53 @@ fn scale_of(obstacles: &[Obstacle], ids: &[usize]) -> f64 {
 
 impl ChartInner<'_> {
     fn shapes(&self) -> &Shapes {
-        self.shapes.get_or_init(|| {
-            let mut circles = Vec::new();
-            let mut rings = Vec::new();
-            let mut primitives = Vec::new();
-            let mut runs = Vec::new();
-            for (i, &id) in self.ids.iter().enumerate() {
-                let o = &self.obstacles[id];
-                if !finite(o) {
-                    continue;
-                }
-                match o {
-                    Obstacle::Circle(c) => {
-                        let r = c.radius_nm.max(0.0);
-                        circles.push((c.center, r));
-                        primitives.push(Primitive {
-                            obstacle: i,
-                            shape: Shape::Circle {
-                                center: c.center,
-                                radius_nm: r,
-                            },
-                        });
+        self.shapes.get_or_init(|| self.make_shapes(None))
+    }
+
+    /// The coarse outline's shapes and its tolerance, if the chart has one.
+    fn coarse_shapes(&self) -> Option<(&Shapes, f64)> {
+        let c = self.coarse.as_ref()?;
+        let shapes = c
+            .shapes
+            .get_or_init(|| self.make_shapes(Some((c.tolerance, c.min_edges))));
+        Some((shapes, c.tolerance))
+    }
+
+    /// The outline and the separation test's inputs; with `coarse`, `(tolerance,
+    /// min_edges)`, the rings of the large obstacles simplified (only the outline is used
+    /// then: no separation test is made of it).
+    fn make_shapes(&self, coarse: Option<(f64, usize)>) -> Shapes {
+        let mut circles = Vec::new();
+        let mut rings = Vec::new();
+        let mut primitives = Vec::new();
+        let mut runs = Vec::new();
+        for (i, &id) in self.ids.iter().enumerate() {
+            let o = &self.obstacles[id];
+            if !finite(o) {
+                continue;
+            }
+            let simplify = |pts: &[Vec2], closed: bool| -> Vec<Vec2> {
+                match coarse {
+                    Some((tol, min)) if edges_of(o) > min => {
+                        crate::geometry::simplify(pts, tol, closed)
                     }
-                    Obstacle::Polygon(p) => {
+                    _ => pts.to_vec(),
+                }
+            };
+            match o {
+                Obstacle::Circle(c) => {
+                    let r = c.radius_nm.max(0.0);
+                    circles.push((c.center, r));
+                    primitives.push(Primitive {
+                        obstacle: i,
+                        shape: Shape::Circle {
+                            center: c.center,
+                            radius_nm: r,
+                        },
+                    });
+                }
+                Obstacle::Polygon(p) => {
+                    if coarse.is_none() {
                         let mut start = primitives.len();
                         for ring in std::iter::once(p).chain(p.holes()) {
                             let len = ring.vertices().len();
@@ -385,16 +463,20 @@ impl ChartInner<'_> {
                         }
                         primitives_of(i, o, &mut primitives);
                         debug_assert_eq!(start, primitives.len());
-                        push_ring(&mut rings, &mut circles, p.vertices().iter().copied());
-                        // A hole's water is inside its ring: walked clockwise, the water is
-                        // on the right as it is outside the outer ring, so its water-side
-                        // convex corners (the polygon's reflex corners) become nodes.
-                        for h in p.holes() {
-                            push_ring(&mut rings, &mut circles, h.vertices().iter().rev().copied());
-                        }
                     }
-                    Obstacle::Line(l) => {
-                        let pts = l.points();
+                    let outer = simplify(p.vertices(), true);
+                    push_ring(&mut rings, &mut circles, outer.into_iter());
+                    // A hole's water is inside its ring: walked clockwise, the water is on
+                    // the right as it is outside the outer ring, so its water-side convex
+                    // corners (the polygon's reflex corners) become nodes.
+                    for h in p.holes() {
+                        let hole = simplify(h.vertices(), true);
+                        push_ring(&mut rings, &mut circles, hole.into_iter().rev());
+                    }
+                }
+                Obstacle::Line(l) => {
+                    let pts = l.points();
+                    if coarse.is_none() {
                         if pts.len() != 1 {
                             runs.push(Run {
                                 start: primitives.len(),
@@ -403,21 +485,21 @@ impl ChartInner<'_> {
                             });
                         }
                         primitives_of(i, o, &mut primitives);
-                        // A zero-width ring, out along the line and back: its ends are
-                        // spikes that turn by π, and each bend is a convex corner on one of
-                        // the passes.
-                        let back = pts.iter().rev().skip(1).take(pts.len().saturating_sub(2));
-                        push_ring(&mut rings, &mut circles, pts.iter().chain(back).copied());
                     }
+                    let pts = simplify(pts, false);
+                    // A zero-width ring, out along the line and back: its ends are spikes
+                    // that turn by π, and each bend is a convex corner on one of the passes.
+                    let back = pts.iter().rev().skip(1).take(pts.len().saturating_sub(2));
+                    push_ring(&mut rings, &mut circles, pts.iter().chain(back).copied());
                 }
             }
-            Shapes {
-                circles,
-                rings,
-                primitives,
-                runs,
-            }
-        })
+        }
+        Shapes {
+            circles,
+            rings,
+            primitives,
+            runs,
+        }
     }
 }
 
@@ -436,6 +518,8 @@ pub struct Guide<'a> {
     scale: f64,
     topology: OnceLock<Topology>,
     levels: [OnceLock<Level>; LEVELS],
+    /// The coarse outline's graph ([`GuideChart::coarse`]), searched first.
+    coarse_level: OnceLock<Level>,
 }
 
 impl fmt::Debug for Guide<'_> {
@@ -492,6 +576,7 @@ impl<'a> Guide<'a> {
             chart,
             topology: OnceLock::new(),
             levels: std::array::from_fn(|_| OnceLock::new()),
+            coarse_level: OnceLock::new(),
         }
     }
 
@@ -548,6 +633,15 @@ impl<'a> Guide<'a> {
             stats.straight = true;
             return (GuidePath::Path(vec![start, goal]), stats);
         }
+        if let Some((shapes, tolerance)) = self.chart.inner.coarse_shapes() {
+            let lv = self
+                .coarse_level
+                .get_or_init(|| Level::build(self, shapes, 0, tolerance));
+            if let Some(points) = self.search(lv, start, goal, f64::INFINITY, &mut stats) {
+                stats.coarse = true;
+                return (GuidePath::Path(self.smooth(points)), stats);
+            }
+        }
         if self.topology().separates(start, goal) {
             stats.separated = true;
             return (
@@ -558,7 +652,8 @@ impl<'a> Guide<'a> {
             );
         }
         for level in 0..LEVELS {
-            let lv = self.levels[level].get_or_init(|| Level::build(self, level));
+            let lv =
+                self.levels[level].get_or_init(|| Level::build(self, self.shapes(), level, 0.0));
             let found = self.search(lv, start, goal, f64::INFINITY, &mut stats);
             if let Some(points) = found {
                 stats.level = Some(level);
@@ -596,7 +691,7 @@ impl<'a> Guide<'a> {
         if self.segment_clear(start, goal) {
             return Some(vec![start, goal]);
         }
-        let lv = self.levels[0].get_or_init(|| Level::build(self, 0));
+        let lv = self.levels[0].get_or_init(|| Level::build(self, self.shapes(), 0, 0.0));
         let points = self.search(lv, start, goal, bound_nm, &mut GuideStats::default())?;
         let points = self.smooth(points);
         (crate::geometry::polyline_length_nm(&points) <= bound_nm).then_some(points)

@@ -824,3 +824,77 @@ fn a_chart_from_the_index_shares_its_trees() {
     // The index's tree, the two clones and the chart's.
     assert_eq!(Arc::strong_count(&prims), 3);
 }
+
+/// A coarse outline of a coast of thousands of vertices gives paths that keep the
+/// clearance exactly (checked against the true coast, inside the polygon included), a
+/// little longer than the exact guide's, from a graph of far fewer nodes; "unreachable"
+/// answers are the exact guide's.
+#[test]
+fn a_coarse_outline_of_a_big_coast_gives_safe_paths_and_the_same_proofs() {
+    let c = 1.0;
+    let island = Obstacle::Polygon(Polygon::new(wavy_island(
+        Vec2::new(0.0, 0.0),
+        10.0,
+        4000,
+        3,
+    )));
+    let obs = vec![island, circle(14.0, 3.0, 0.5)];
+    let exact = Guide::new(&obs, c);
+    let coarse = Guide::on(GuideChart::new(&obs).coarse(0.05 * c, 1024), c);
+    let mut s = 21u64;
+    let (mut compared, mut from_coarse) = (0, 0);
+    for _ in 0..16 {
+        let ang = rng(&mut s) * TAU;
+        let p = Vec2::new(ang.cos(), ang.sin()) * (14.0 + 6.0 * rng(&mut s));
+        let q = -p + Vec2::new(rng(&mut s) - 0.5, rng(&mut s) - 0.5);
+        let (a, _) = exact.path_with_stats(p, q);
+        let (b, sb) = coarse.path_with_stats(p, q);
+        assert_eq!(a.is_path(), b.is_path(), "{p:?} → {q:?}: {a:?} vs {b:?}");
+        if let (Some(pa), Some(pb)) = (a.points(), b.points()) {
+            assert_safe(&obs, pb, c);
+            for w in pb {
+                assert!(!obs[0].contains(*w), "{w:?} inside");
+            }
+            let (la, lb) = (length(pa), length(pb));
+            assert!(lb >= la - 1e-9 && lb <= la * 1.02 + 0.1, "{la} vs {lb}");
+            compared += 1;
+            from_coarse += usize::from(sb.coarse);
+        }
+    }
+    assert!(
+        compared >= 12 && from_coarse >= compared - 1,
+        "{from_coarse}/{compared}"
+    );
+    let nodes = |lv: &OnceLock<Level>| lv.get().map_or(0, |l| l.nodes.len());
+    let (n_exact, n_coarse) = (nodes(&exact.levels[0]), nodes(&coarse.coarse_level));
+    assert!(n_coarse * 4 < n_exact, "{n_coarse} vs {n_exact} nodes");
+
+    // A C-shaped atoll of many vertices whose slot is wider than twice the clearance but
+    // narrower than the coarse outline lets through: the exact guide finds the way in.
+    let w = 2.08 * c;
+    let (ho, hi) = ((0.5 * w / 10.0_f64).asin(), (0.5 * w / 6.0_f64).asin());
+    let mut ring: Vec<Vec2> = (0..=3000)
+        .map(|k| {
+            let t = ho + (TAU - 2.0 * ho) * k as f64 / 3000.0;
+            Vec2::new(t.cos(), t.sin()) * 10.0
+        })
+        .collect();
+    ring.extend((0..=2000).rev().map(|k| {
+        let t = hi + (TAU - 2.0 * hi) * k as f64 / 2000.0;
+        Vec2::new(t.cos(), t.sin()) * 6.0
+    }));
+    let atoll = vec![Obstacle::Polygon(Polygon::new(ring))];
+    let (p, q) = (Vec2::new(16.0, 0.0), Vec2::new(0.0, 0.0));
+    let coarse = Guide::on(GuideChart::new(&atoll).coarse(0.05 * c, 1024), c);
+    let (b, sb) = coarse.path_with_stats(p, q);
+    let pb = b.points().expect("through the slot");
+    assert!(!sb.coarse, "{sb:?}");
+    assert_safe(&atoll, pb, c);
+    assert!(length(pb) < 16.5, "{}", length(pb));
+    // Closed by the clearance: the same proof as the exact guide's.
+    let wide = Guide::on(GuideChart::new(&atoll).coarse(0.05 * c, 1024), 1.1 * c);
+    let (e, _) = Guide::new(&atoll, 1.1 * c).path_with_stats(p, q);
+    let (f, _) = wide.path_with_stats(p, q);
+    assert_eq!(e, f);
+    assert!(!e.is_path());
+}

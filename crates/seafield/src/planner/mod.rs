@@ -97,6 +97,9 @@ pub struct Planner<'a> {
     straight_run: usize,
     /// The global guide's graph, built on first use: plain open-water routes never need it.
     guide: std::sync::OnceLock<Guides<'a>>,
+    /// The stall's guides over the whole chart when they differ from `guide`
+    /// ([`Planner::escape_guide`]).
+    escape_guide: std::sync::OnceLock<Option<Guides<'a>>>,
     /// Radius of the local guide built at a stall, Nm.
     local_radius_nm: f64,
     /// The scenario's `length_scale`: how much lengths at sea scale shrink for it.
@@ -181,6 +184,7 @@ impl<'a> Planner<'a> {
             stall_window,
             straight_run,
             guide: std::sync::OnceLock::new(),
+            escape_guide: std::sync::OnceLock::new(),
             local_radius_nm: (6.0 * cfg.detection_range_nm + 4.0 * orbit_radius_nm)
                 .max(options.local_radius_min_nm * scale),
             slack_nm,
@@ -231,7 +235,35 @@ impl<'a> Planner<'a> {
                 _ => obstacles.push(o.clone()),
             }
         }
-        self.guides(GuideChart::owned(obstacles))
+        self.guides(self.coarse(GuideChart::owned(obstacles)))
+    }
+
+    /// `chart` with the coarse outline of its large obstacles for the stall's searches
+    /// ([`PlannerOptions::coarse_guide_tolerance`]).
+    fn coarse(&self, chart: GuideChart<'a>) -> GuideChart<'a> {
+        chart.coarse(
+            self.options.coarse_guide_tolerance * self.safety_nm(),
+            self.options.local_whole_edges,
+        )
+    }
+
+    /// The guides over the whole chart for a stall's escape: [`Planner::guide`]'s,
+    /// unless some obstacle is large enough for a coarse outline; then guides of their
+    /// own over the same trees whose first search is the coarse outline's. The reference
+    /// path ([`Planner::shortest_safe_path`]) stays the exact guide's.
+    fn escape_guide(&self) -> &Guides<'a> {
+        self.escape_guide
+            .get_or_init(|| {
+                let big = self.scenario.obstacles.iter().any(|o| match o {
+                    Obstacle::Circle(_) => false,
+                    Obstacle::Polygon(p) => p.edge_count() > self.options.local_whole_edges,
+                    Obstacle::Line(l) => l.points().len() > self.options.local_whole_edges + 1,
+                });
+                (big && self.options.coarse_guide_tolerance > 0.0)
+                    .then(|| self.guides(self.coarse(GuideChart::from_index(&self.index))))
+            })
+            .as_ref()
+            .unwrap_or_else(|| self.guide())
     }
 
     /// The guides over `obstacles`, from the widest clearance to the narrowest, each built

@@ -48,6 +48,14 @@ pub struct PlannerOptions {
     /// near the stall, not whole (a stall beside a coast must not copy the coast).
     /// Default 1 024.
     pub local_whole_edges: usize,
+    /// The stall's guides (local or over the whole chart) search first a coarse outline
+    /// of every obstacle of more than [`PlannerOptions::local_whole_edges`] edges: its
+    /// Douglas–Peucker simplification within this fraction of the safety distance, kept
+    /// that much farther off ([`crate::guide::GuideChart::coarse`]). Their paths are still
+    /// checked exactly against the true coast; where the coarse outline has no path, the
+    /// exact one answers. A coast of 10⁶ vertices then costs a graph of its shape, not of
+    /// its vertices. 0: no coarse outline. Default 0.05.
+    pub coarse_guide_tolerance: f64,
     /// The field reads the obstacles near the ship from a list loaded with the nearby
     /// cache when at most this many primitives are within its detection range (a field
     /// of circles, a small island: scanning a short list is cheaper than a walk of the
@@ -102,6 +110,7 @@ impl Default for PlannerOptions {
             straight_run_nm: 8.0,
             local_radius_min_nm: 12.0,
             local_whole_edges: 1024,
+            coarse_guide_tolerance: 0.05,
             field_scan_max: 256,
             max_maneuvers: 50,
             maneuver_expansions: 50_000,

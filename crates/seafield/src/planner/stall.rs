@@ -172,7 +172,7 @@ impl Steps<'_, '_> {
                 || following.is_some()
                 || self.escapes.len() >= pl.options.local_escapes;
             let local = (!global).then(|| pl.local_guide(stall));
-            let guide = local.as_ref().unwrap_or_else(|| pl.guide());
+            let guide = local.as_ref().unwrap_or_else(|| pl.escape_guide());
             let (found, wide) = guide.path_within(stall, goal, prefer);
             self.last_wide = wide;
             match found {
