@@ -201,7 +201,7 @@ pub fn segment_segment_distance(a: Vec2, b: Vec2, c: Vec2, d: Vec2) -> f64 {
 /// split at its first vertex and the vertex half way round, which are kept.
 pub fn simplify(points: &[Vec2], tolerance_nm: f64, closed: bool) -> Vec<Vec2> {
     let n = points.len();
-    if n <= 2 || !(tolerance_nm >= 0.0) {
+    if n <= 2 || tolerance_nm.is_nan() || tolerance_nm < 0.0 {
         return points.to_vec();
     }
     let mut keep = vec![false; n];
