@@ -43,3 +43,43 @@ fn a_turn_limited_ship_in_a_circle_field_does_not_wobble() {
     assert!((90.0..110.0).contains(&reference), "{reference}");
     assert!(turning <= 1.8 * reference, "{turning} against {reference}");
 }
+
+#[test]
+fn a_manoeuvre_in_a_bend_passes_amidships_between_its_turns() {
+    // A turn-limited ship (34°/min) whose manoeuvre search held hard turns one way and
+    // then the other with no step between: 7 chattering steps and 621° of turning. Now
+    // every reversal of the search's scripts takes a straight step first: none, and 247°.
+    let (chatter, turning, reference) =
+        turning_of(Category::BendChannel, 7_580_608_680_796_878_140);
+    assert_eq!(chatter, 0);
+    assert!((20.0..40.0).contains(&reference), "{reference}");
+    assert!(turning < 300.0, "{turning}");
+}
+
+#[test]
+fn a_manoeuvre_beside_a_v_trap_does_not_zigzag() {
+    // The manoeuvre search's zigzag beside a V trap: 13 chattering steps and 3 030° of
+    // turning (the shortest path's: 100°); now none, and 280°.
+    let (chatter, turning, reference) = turning_of(Category::VTrap, 13_723_026_602_742_584_326);
+    assert_eq!(chatter, 0);
+    assert!((90.0..110.0).contains(&reference), "{reference}");
+    assert!(turning < 3.0 * reference, "{turning} against {reference}");
+}
+
+#[test]
+fn a_sharp_turn_at_a_corner_of_the_guide_is_not_turned_back_at_once() {
+    // A ship without a turn limit in a dense field turned 73° at a corner of the guide
+    // into a place where straight on was blocked, and had to turn 50° back: one
+    // chattering step. The look-ahead takes the turn that leaves a straight step.
+    let (chatter, _, _) = turning_of(Category::DenseField, 17_409_897_750_488_655_038);
+    assert_eq!(chatter, 0);
+}
+
+#[test]
+fn a_withdrawal_to_the_first_pending_point_remembers_the_turn_into_it() {
+    // After a withdrawal to the earliest point still pending, the turn into that point
+    // was taken as 0 (the point before it was handed out), so a turn of 83° into it was
+    // reversed by 85° at once. Now the course handed out before it is kept.
+    let (chatter, _, _) = turning_of(Category::DenseField, 16_131_993_832_862_154_598);
+    assert_eq!(chatter, 0);
+}

@@ -132,16 +132,19 @@ impl Steps<'_, '_> {
     }
 
     /// The course change of the last step (the first step's against the initial course),
-    /// degrees; 0 before the first.
+    /// degrees; 0 before the first. After a withdrawal to the first pending point, against
+    /// the last point handed out.
     pub(super) fn last_turn_deg(&self) -> f64 {
         let n = self.pending.len();
-        if n < 2 {
-            return 0.0;
-        }
-        turn_deg(
-            self.pending[n - 2].course_deg,
-            self.pending[n - 1].course_deg,
-        )
+        let before = match n {
+            0 => return 0.0,
+            1 => match self.handed_course_deg {
+                Some(c) => c,
+                None => return 0.0,
+            },
+            _ => self.pending[n - 2].course_deg,
+        };
+        turn_deg(before, self.pending[n - 1].course_deg)
     }
 
     /// Whether a step turning by `turn` from the present course is calm ([`calm_pair`]).
@@ -157,7 +160,47 @@ impl Steps<'_, '_> {
     /// the step on it ends; calmed ([`Steps::calmed`]).
     pub(super) fn nearest_admissible(&self, desired_deg: f64) -> Option<(f64, Vec2)> {
         let found = self.nearest_admissible_uncalmed(desired_deg);
-        self.calmed(found)
+        self.settled(self.calmed(found))
+    }
+
+    /// A step that turns more than [`crate::metrics::CHATTER_TURN_DEG`] into a state from
+    /// which the calm step back ([`PlannerOptions::reversal_turn_deg`] the other way:
+    /// straight on by default) is not admissible leaves the next step only a reversal, if
+    /// the course wanted then lies the other way (a sharp turn round a corner of the guide
+    /// that overshoots, the field turning the ship towards a wall). It is replaced by the
+    /// turn the same way nearest to it (¾, 1¼, ½, 1½, ¼ or twice as much, within the turn
+    /// limit), or straight on, that is admissible and does leave that step (a step of at
+    /// most 5° leaves any); it is kept when none does: every step taken is still
+    /// admissible, the look-ahead only chooses among them.
+    pub(super) fn settled(&self, found: Option<(f64, Vec2)>) -> Option<(f64, Vec2)> {
+        let (course, to) = found?;
+        let turn = turn_deg(self.course_deg, course);
+        if turn.abs() <= crate::metrics::CHATTER_TURN_DEG || self.calm_step_after(to, course, turn)
+        {
+            return found;
+        }
+        let limit = self.planner.max_turn_deg.unwrap_or(180.0);
+        for k in [0.75, 1.25, 0.5, 1.5, 0.25, 2.0, 0.0] {
+            // A turn the same way is as calm against the last one as `turn`.
+            let t = (k * turn).clamp(-limit, limit);
+            let c = normalize_course_deg(self.course_deg + t);
+            if let Some(b) = self.admissible(c) {
+                if t.abs() <= crate::metrics::CHATTER_TURN_DEG || self.calm_step_after(b, c, t) {
+                    return Some((c, b));
+                }
+            }
+        }
+        found
+    }
+
+    /// Whether, after a step to `at` on `course_deg` that turned by `turn`, the step that
+    /// turns back by [`PlannerOptions::reversal_turn_deg`] only is admissible (clear of the
+    /// static obstacles, into a safe state).
+    fn calm_step_after(&self, at: Vec2, course_deg: f64, turn: f64) -> bool {
+        let pl = self.planner;
+        let c = normalize_course_deg(course_deg - turn.signum() * pl.options.reversal_turn_deg);
+        let b = at + course_to_unit(c) * pl.step_nm;
+        pl.segment_safe(at, b) && pl.state_safe(b, c)
     }
 
     /// A step that would reverse a turn of more than [`crate::metrics::CHATTER_TURN_DEG`]
@@ -165,7 +208,7 @@ impl Steps<'_, '_> {
     /// by that much only (straight on by default), when that one is admissible: as a rudder
     /// passes amidships before it is put over the other way, and the route does not chatter
     /// from side to side. Safety first: a reversal that only a sharp turn back makes
-    /// admissible is still taken.
+    /// admissible is still taken ([`Steps::settled`] makes that rare).
     pub(super) fn calmed(&self, found: Option<(f64, Vec2)>) -> Option<(f64, Vec2)> {
         let (course, _) = found?;
         let eased = self.eased(course);

@@ -10,6 +10,13 @@
 //! (an orbit, a straight run to one, or to the goal), or at the goal. What it returns is
 //! a sequence of steps, each of exactly one step's length and within the turn limit.
 //!
+//! No step reverses a turn at once ([`super::checks::calm_pair`]): after a step that
+//! turned more than [`crate::metrics::CHATTER_TURN_DEG`] one way, the next turns at most
+//! [`SearchParams::reversal_turn_deg`] the other way (a straight step by default), the
+//! first step of the search against the turn the ship made before it too. A manoeuvre held
+//! the other way starts with that step: the rudder passes amidships, and the route does
+//! not chatter from side to side.
+//!
 //! # Units
 //! Nm, degrees true.
 
@@ -32,6 +39,13 @@ pub(super) struct SearchParams {
     pub max_expansions: usize,
     /// Progress along the guide that ends the search, Nm.
     pub progress_nm: f64,
+    /// The course change of the step that brought the ship to the start, degrees (0 when
+    /// there was none): the search's first step does not reverse it at once.
+    pub last_turn_deg: f64,
+    /// After a step that turned more than [`crate::metrics::CHATTER_TURN_DEG`] one way, the
+    /// next turns at most this much the other way, degrees
+    /// ([`super::PlannerOptions::reversal_turn_deg`]).
+    pub reversal_turn_deg: f64,
 }
 
 /// Where the search is going: along `path` (a guide, from near the start to the goal)
@@ -67,6 +81,8 @@ struct Node {
     held: usize,
     /// Steps from the start.
     g: usize,
+    /// The course change of the last step that led here, degrees.
+    turn_deg: f64,
 }
 
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -130,6 +146,7 @@ pub(super) fn search(
         action: 0,
         held: 0,
         g: 0,
+        turn_deg: params.last_turn_deg,
     }];
     let mut seen = HashSet::new();
     seen.insert(key(start, course_deg));
@@ -152,11 +169,12 @@ pub(super) fn search(
         // Five fixed turns, and one that steers for the goal: the goal may only be
         // reached along one line (into a bay), which fixed turns would rarely hit.
         for action in 0..6 {
-            let (mut p, mut c) = (from.position, from.course_deg);
+            let (mut p, mut c, mut turn) = (from.position, from.course_deg, from.turn_deg);
             let mut ok = true;
             let mut finished = None;
             for k in 1..=hold {
-                c = normalize_course_deg(c + turn_of(action, p, c, t, goal));
+                turn = calm_turn(action, p, c, turn, params, goal);
+                c = normalize_course_deg(c + turn);
                 let q = p + course_to_unit(c) * l;
                 if !step_ok(p, q) {
                     ok = false;
@@ -183,11 +201,12 @@ pub(super) fn search(
                 action,
                 held,
                 g: from.g + held + if reversal { hold } else { 0 },
+                turn_deg: turn,
             };
 
             if finished.is_some() {
                 nodes.push(n);
-                return Some(replay(&nodes, nodes.len() - 1, l, t, goal));
+                return Some(replay(&nodes, nodes.len() - 1, params, goal));
             }
             if seen.insert(key(p, c)) {
                 nodes.push(n);
@@ -225,15 +244,21 @@ fn turn_of(action: usize, p: Vec2, c: f64, t: f64, goal: Vec2) -> f64 {
     }
 }
 
+/// The turn of the next step of manoeuvre `action` at (`p`, `c`) after a step that turned
+/// by `last` degrees: [`turn_of`], or, when that would reverse `last` at once
+/// ([`super::checks::calm_pair`]), [`SearchParams::reversal_turn_deg`] only, the same way.
+fn calm_turn(action: usize, p: Vec2, c: f64, last: f64, params: &SearchParams, goal: Vec2) -> f64 {
+    let turn = turn_of(action, p, c, params.max_turn_deg, goal);
+    if super::checks::calm_pair(last, turn, params.reversal_turn_deg) {
+        turn
+    } else {
+        turn.signum() * params.reversal_turn_deg.min(params.max_turn_deg)
+    }
+}
+
 /// The steps from the start to node `last`, replayed with the same arithmetic as the
 /// search so that every point is the one that was checked.
-fn replay(
-    nodes: &[Node],
-    last: usize,
-    step_nm: f64,
-    max_turn_deg: f64,
-    goal: Vec2,
-) -> Vec<(f64, Vec2)> {
+fn replay(nodes: &[Node], last: usize, params: &SearchParams, goal: Vec2) -> Vec<(f64, Vec2)> {
     let mut chain = Vec::new();
     let mut i = last;
     while nodes[i].parent != usize::MAX {
@@ -242,12 +267,13 @@ fn replay(
     }
     chain.reverse();
     let mut out = Vec::new();
-    let (mut p, mut c) = (nodes[0].position, nodes[0].course_deg);
+    let (mut p, mut c, mut turn) = (nodes[0].position, nodes[0].course_deg, nodes[0].turn_deg);
     for i in chain {
         let n = nodes[i];
         for _ in 0..n.held {
-            c = normalize_course_deg(c + turn_of(n.action, p, c, max_turn_deg, goal));
-            p += course_to_unit(c) * step_nm;
+            turn = calm_turn(n.action, p, c, turn, params, goal);
+            c = normalize_course_deg(c + turn);
+            p += course_to_unit(c) * params.step_nm;
             out.push((c, p));
         }
     }
@@ -273,6 +299,8 @@ mod tests {
             hold_steps: 3,
             max_expansions: 20_000,
             progress_nm: 100.0,
+            last_turn_deg: 0.0,
+            reversal_turn_deg: 0.0,
         };
         let steps = search(
             Vec2::ZERO,
@@ -293,6 +321,64 @@ mod tests {
         assert!(prev.1.distance(Vec2::new(4.0, -4.0)) <= 0.2);
     }
 
+    /// Steps that turn more than 5° and are followed by one that turns more than 5° the
+    /// other way, counting the turn before the start.
+    fn reversals(last_turn: f64, steps: &[(f64, Vec2)]) -> usize {
+        let mut turns = vec![last_turn];
+        let mut c = 0.0;
+        for &(next, _) in steps {
+            turns.push(turn_deg(c, next));
+            c = next;
+        }
+        turns
+            .windows(2)
+            .filter(|w| w[0].abs() > 5.0 && w[1].abs() > 5.0 && w[0].signum() != w[1].signum())
+            .count()
+    }
+
+    #[test]
+    fn a_slalom_is_sailed_without_reversing_a_turn_at_once() {
+        // Walls from either side, staggered: the ship (10° a step) must weave left and
+        // right; it came in turning 10° to port. Without the easing (a reversal allowed up
+        // to the whole limit) the search takes a hard turn straight after one the other
+        // way; with it, a step of at most 0° the other way comes between.
+        let path = [Vec2::ZERO, Vec2::new(0.0, 6.0)];
+        let target = Target {
+            path: &path,
+            goal_radius_nm: 0.2,
+        };
+        let free = |_: Vec2, b: Vec2| {
+            b.x.abs() < 1.0
+                && !(b.y > 1.0 && b.y < 1.4 && b.x > -0.3)
+                && !(b.y > 2.6 && b.y < 3.0 && b.x < 0.3)
+        };
+        let run = |reversal_turn_deg: f64| {
+            let params = SearchParams {
+                step_nm: 0.1,
+                max_turn_deg: 10.0,
+                hold_steps: 3,
+                max_expansions: 50_000,
+                progress_nm: 100.0,
+                last_turn_deg: -10.0,
+                reversal_turn_deg,
+            };
+            search(Vec2::ZERO, 0.0, &target, &params, free, |_, _| false).expect("a way")
+        };
+        let loose = run(180.0);
+        assert!(reversals(-10.0, &loose) > 0, "{loose:?}");
+        let calm = run(0.0);
+        assert_eq!(reversals(-10.0, &calm), 0, "{calm:?}");
+        // Every step still one step long, within the limit, clear, and the goal reached.
+        let mut prev = (0.0, Vec2::ZERO);
+        for &(c, p) in &calm {
+            assert!(turn_deg(prev.0, c).abs() <= 10.0 + 1e-9);
+            assert!((p.distance(prev.1) - 0.1).abs() < 1e-9);
+            assert!(free(prev.1, p));
+            prev = (c, p);
+        }
+        assert!(prev.1.distance(Vec2::new(0.0, 6.0)) <= 0.2);
+    }
+
     #[test]
     fn gives_up_when_boxed_in() {
         let path = [Vec2::ZERO, Vec2::new(0.0, 10.0)];
@@ -306,6 +392,8 @@ mod tests {
             hold_steps: 3,
             max_expansions: 100_000,
             progress_nm: 100.0,
+            last_turn_deg: 0.0,
+            reversal_turn_deg: 0.0,
         };
         let r = search(
             Vec2::ZERO,

@@ -691,6 +691,9 @@ pub struct Steps<'p, 'a> {
     /// last `HISTORY_WINDOWS * stall_window + 1` points wait here. The last one is the
     /// ship's state.
     pending: VecDeque<TrajectoryPoint>,
+    /// The course of the last point handed out, degrees: the turn into the first pending
+    /// point is against it ([`Steps::last_turn_deg`] after a withdrawal to that point).
+    handed_course_deg: Option<f64>,
     /// Step at which progress was last made.
     best_step: usize,
     outcome: Option<Outcome>,
@@ -746,6 +749,7 @@ impl<'p, 'a> Steps<'p, 'a> {
             t_s: 0.0,
             step: 0,
             pending: VecDeque::new(),
+            handed_course_deg: None,
             best_step: 0,
             outcome: None,
             mode: Mode::Field,
@@ -1013,7 +1017,11 @@ impl Iterator for Steps<'_, '_> {
                 || self.pending.len()
                     > self.planner.options.history_windows * self.planner.stall_window + 1
             {
-                return self.pending.pop_front();
+                let p = self.pending.pop_front();
+                if let Some(q) = p {
+                    self.handed_course_deg = Some(q.course_deg);
+                }
+                return p;
             }
             self.advance();
         }

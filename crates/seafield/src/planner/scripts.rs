@@ -68,6 +68,8 @@ impl Steps<'_, '_> {
             } else {
                 horizon
             },
+            last_turn_deg: self.last_turn_deg(),
+            reversal_turn_deg: pl.options.reversal_turn_deg,
         };
         let clear = pl.safety_nm() + pl.slack_nm;
         let step_ok = |a: Vec2, b: Vec2| pl.index.segment_nearest_below(a, b, clear).is_none();
