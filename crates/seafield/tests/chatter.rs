@@ -83,3 +83,12 @@ fn a_withdrawal_to_the_first_pending_point_remembers_the_turn_into_it() {
     let (chatter, _, _) = turning_of(Category::DenseField, 16_131_993_832_862_154_598);
     assert_eq!(chatter, 0);
 }
+
+#[test]
+fn a_turn_limited_ship_on_a_guide_makes_the_turns_of_a_bend_in_full() {
+    // A ship of 14°/min in a bend channel: the look-ahead, cutting the guide's turns to
+    // leave a straight step after them, missed the bend three times and the plan ended
+    // stuck. On a guide a turn-limited ship makes its turns in full.
+    let (chatter, _, _) = turning_of(Category::BendChannel, 2_007_193_962_141_557_834);
+    assert_eq!(chatter, 0);
+}
