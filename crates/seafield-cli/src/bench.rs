@@ -94,6 +94,12 @@ Columns:
   turning ×     the reached routes' total turning (sum of course changes after the
                 first step) over their shortest safe paths' (sum of turns at the
                 vertices), summed over the category (target at most 1.5)
+  from start    the same with the turn from the initial course counted on both sides:
+                every step's course change of the route (the first one's against the
+                initial course too) over the shortest safe path's turns plus the turn
+                from the initial course onto its first leg (a turn-limited ship spreads
+                that turn over several steps, which 'turning ×' charges to the route
+                alone)
   ms/plan       mean planning time per scenario, milliseconds
 
 Encounter table (scenarios with vessels only):
@@ -128,7 +134,9 @@ failing scenarios, up to 10 of each kind, with how to get each one back.
 and in total (the columns above), and one row per scenario (category, index and seed or
 file, name, feasibility and where it came from, status, reason, steps, length_nm,
 length_ratio, min_clearance_nm, checked_min_clearance_nm, safety_violation,
-max_course_change_deg, escapes, max_turn_rate_deg_per_min, plan_time_us, failure; with
+max_course_change_deg, chattering_steps, turning_deg, shortest_turning_deg,
+turning_from_start_deg, shortest_turning_from_start_deg, escapes,
+max_turn_rate_deg_per_min, plan_time_us, failure; with
 vessels also traffic: vessels, violation, least_margin_nm, vessel_breaches, reported and
 per_vessel, each with intended class, required_nm, dcpa_nm, tcpa_s, sampled_min_nm,
 violation, class, role, compliance and breaches); the categories and the total have a
@@ -267,6 +275,12 @@ struct Row {
     turning_deg: f64,
     /// The shortest safe path's total turning, degrees, when it was computed.
     shortest_turning_deg: Option<f64>,
+    /// The route's total turning from the start, the first step included, degrees
+    /// (`seafield::metrics::turning_from_start_deg`).
+    turning_from_start_deg: f64,
+    /// The shortest safe path's, the turn from the initial course onto its first leg
+    /// included (`seafield::metrics::reference_turning_deg`).
+    shortest_turning_from_start_deg: Option<f64>,
     escapes: usize,
     /// The ship's turn-rate limit, degrees per minute; `null` for none.
     max_turn_rate_deg_per_min: Option<f64>,
@@ -311,6 +325,9 @@ struct Aggregate {
     /// The reached routes' total turning over their shortest safe paths' (sums), where
     /// both are known.
     turning_ratio: Option<f64>,
+    /// The same from the start: the first step's turn in the route's, the turn from the
+    /// initial course onto the path in the shortest safe path's.
+    turning_from_start_ratio: Option<f64>,
     plan_time_mean_ms: Option<f64>,
     /// The encounter figures of the scenarios with vessels; absent when there are none.
     #[serde(skip_serializing_if = "Option::is_none")]
@@ -871,6 +888,11 @@ fn evaluate(case: &Case, plan: &Plan, time: Duration) -> Row {
             .guide
             .as_deref()
             .map(seafield::metrics::polyline_turning_deg),
+        turning_from_start_deg: seafield::metrics::turning_from_start_deg(&plan.points),
+        shortest_turning_from_start_deg: plan
+            .guide
+            .as_deref()
+            .map(|g| seafield::metrics::reference_turning_deg(s.ship.course_deg, g)),
         escapes: plan.escapes.len(),
         max_turn_rate_deg_per_min: s.ship.max_turn_rate_deg_per_min,
         plan_time_us: time.as_secs_f64() * 1e6,
@@ -918,6 +940,7 @@ fn aggregate<'a>(name: &str, rows: impl Iterator<Item = &'a Row> + Clone) -> Agg
     };
     let (mut ratios, mut turns, mut times) = (Vec::new(), Vec::new(), Vec::new());
     let mut turning = (0.0, 0.0);
+    let mut from_start = (0.0, 0.0);
     for r in rows {
         a.scenarios += 1;
         let reached = r.status == "reached";
@@ -960,6 +983,10 @@ fn aggregate<'a>(name: &str, rows: impl Iterator<Item = &'a Row> + Clone) -> Agg
                 turning.0 += r.turning_deg;
                 turning.1 += g;
             }
+            if let Some(g) = r.shortest_turning_from_start_deg {
+                from_start.0 += r.turning_from_start_deg;
+                from_start.1 += g;
+            }
         }
         times.push(r.plan_time_us / 1000.0);
     }
@@ -969,6 +996,7 @@ fn aggregate<'a>(name: &str, rows: impl Iterator<Item = &'a Row> + Clone) -> Agg
     a.max_course_change_mean_deg = mean(&turns);
     a.max_course_change_worst_deg = worst(&turns);
     a.turning_ratio = (turning.1 > 0.0).then(|| turning.0 / turning.1);
+    a.turning_from_start_ratio = (from_start.1 > 0.0).then(|| from_start.0 / from_start.1);
     a.plan_time_mean_ms = mean(&times);
     a
 }
@@ -1007,6 +1035,7 @@ fn table(categories: &[Aggregate], total: &Aggregate) -> String {
         "turn worst",
         "chatter",
         "turning ×",
+        "from start",
         "ms/plan",
     ]);
     let line = |a: &Aggregate| {
@@ -1045,6 +1074,7 @@ fn table(categories: &[Aggregate], total: &Aggregate) -> String {
             opt(a.max_course_change_worst_deg, 1),
             a.chattering_steps.to_string(),
             opt(a.turning_ratio, 2),
+            opt(a.turning_from_start_ratio, 2),
             opt(a.plan_time_mean_ms, 2),
         ]);
         cells

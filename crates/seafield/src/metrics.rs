@@ -140,6 +140,37 @@ pub fn total_turning_deg(points: &[TrajectoryPoint]) -> f64 {
         + 0.0
 }
 
+/// The route's total turning from its start: the sum of the absolute course changes of all
+/// its steps, the first one's against the initial course included, degrees.
+///
+/// [`total_turning_deg`] leaves the first step out, but a turn-limited ship spreads the
+/// turn from its initial course onto the way to the goal over several steps, so that
+/// measure charges a route with all but the first of them while a path's
+/// ([`polyline_turning_deg`]) has none. Measured from the start, against
+/// [`reference_turning_deg`] (the same initial turn added to the path's), both sides count
+/// it: the initial course is given, and every route must turn away from it.
+pub fn turning_from_start_deg(points: &[TrajectoryPoint]) -> f64 {
+    points
+        .windows(2)
+        .map(|w| turn_deg(w[0].course_deg, w[1].course_deg).abs())
+        .sum::<f64>()
+        + 0.0
+}
+
+/// The total turning of a path from a start on `initial_course_deg`: the turn from that
+/// course onto its first leg of positive length, plus [`polyline_turning_deg`], degrees
+/// (the reference of [`turning_from_start_deg`]).
+pub fn reference_turning_deg(initial_course_deg: f64, path: &[Vec2]) -> f64 {
+    let first = path
+        .windows(2)
+        .map(|w| w[1] - w[0])
+        .find(|d| d.norm() > 0.0);
+    let initial = first.map_or(0.0, |d| {
+        turn_deg(initial_course_deg, crate::units::unit_to_course_deg(d)).abs()
+    });
+    initial + polyline_turning_deg(path)
+}
+
 /// The total turning of a polyline (e.g. the shortest safe path): the sum of the absolute
 /// turns at its inner vertices, degrees. Zero-length legs are skipped.
 pub fn polyline_turning_deg(path: &[Vec2]) -> f64 {
@@ -222,5 +253,21 @@ mod tests {
         ];
         assert!((polyline_turning_deg(&l) - 180.0).abs() < 1e-9);
         assert_eq!(polyline_turning_deg(&l[..2]), 0.0);
+        // From a start heading east: 90° onto the first leg (north), then 180°.
+        assert!((reference_turning_deg(90.0, &l) - 270.0).abs() < 1e-9);
+        assert!((reference_turning_deg(0.0, &l) - 180.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn turning_from_start_counts_the_first_step() {
+        let pt = |i: f64, c: f64| TrajectoryPoint {
+            t_s: 30.0 * i,
+            position: Vec2::new(0.0, i),
+            course_deg: c,
+        };
+        // Initial course 0, then 20, 40, 40: 40° from the start, 20° after the first step.
+        let route = [pt(0.0, 0.0), pt(1.0, 20.0), pt(2.0, 40.0), pt(3.0, 40.0)];
+        assert!((turning_from_start_deg(&route) - 40.0).abs() < 1e-12);
+        assert!((total_turning_deg(&route) - 20.0).abs() < 1e-12);
     }
 }
