@@ -1,11 +1,13 @@
-//! A memory-saving fast path for large TOML scenarios.
+//! The fast path for TOML scenarios.
 //!
 //! The `toml` crate lexes a whole document into token and event vectors before building
-//! anything, about 40 bytes of memory per byte of input: a 15 MB file of 200 000 obstacles
-//! needs close to 600 MB. Here a large document is cut at its top-level `[[obstacles]]`
-//! headers and the obstacles are parsed a batch at a time, each batch a valid TOML document
-//! of its own (a run of `[[obstacles]]` tables is one). The rest of the document (the root
-//! keys and every other table, in order) is parsed as one more document.
+//! anything, about 40 bytes of memory per byte of input (a 15 MB file of 200 000 obstacles
+//! needs close to 600 MB), and its document tree costs about 10 000 instructions an
+//! obstacle table. Here a document is cut at its top-level `[[obstacles]]` headers and the
+//! obstacles are read a batch at a time: each batch in the plain one-line form by
+//! [`crate::tables`], else by the `toml` crate as a valid TOML document of its own (a run
+//! of `[[obstacles]]` tables is one). The rest of the document (the root keys and every
+//! other table, in order) is parsed as one more document.
 //!
 //! This is only an optimisation: whenever the cut is in any doubt, or any part fails to
 //! parse, it gives up and the caller parses the whole document as usual, which also gives
@@ -14,9 +16,6 @@
 use serde::Deserialize;
 
 use crate::scenario::{RawObstacle, RawScenario};
-
-/// Documents smaller than this are parsed whole.
-pub(crate) const MIN_BATCHED_BYTES: usize = 1 << 20;
 
 /// `[[obstacles]]` tables per batch.
 const TABLES_PER_BATCH: usize = 4096;
@@ -54,8 +53,11 @@ pub(crate) fn parse_toml(text: &str) -> Option<RawScenario> {
         while j < headers.len() && headers[j].obstacles && j - i < TABLES_PER_BATCH {
             j += 1;
         }
-        let batch: ObstacleBatch = toml::from_str(&text[headers[i].offset..end(j - 1)]).ok()?;
-        obstacles.extend(batch.obstacles);
+        let batch = &text[headers[i].offset..end(j - 1)];
+        match crate::tables::obstacle_tables(batch) {
+            Some(read) => obstacles.extend(read),
+            None => obstacles.extend(toml::from_str::<ObstacleBatch>(batch).ok()?.obstacles),
+        }
         i = j;
     }
     let mut raw: RawScenario = toml::from_str(&rest).ok()?;

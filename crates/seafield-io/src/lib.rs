@@ -105,6 +105,7 @@ mod report;
 mod scenario;
 mod scenario_writer;
 mod schema;
+mod tables;
 mod text;
 mod traffic;
 

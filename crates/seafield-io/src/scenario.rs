@@ -149,15 +149,15 @@ pub(crate) struct RawPlanner {
     under_keel_clearance: Option<f64>,
 }
 
-#[derive(Debug, PartialEq, Deserialize)]
+#[derive(Debug, Default, PartialEq, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub(crate) struct RawObstacle {
-    kind: Option<String>,
-    center: Option<RawPoint>,
-    radius: Option<f64>,
-    vertices: Option<Vec<RawPoint>>,
-    holes: Option<Vec<Vec<RawPoint>>>,
-    points: Option<Vec<RawPoint>>,
+    pub(crate) kind: Option<String>,
+    pub(crate) center: Option<RawPoint>,
+    pub(crate) radius: Option<f64>,
+    pub(crate) vertices: Option<Vec<RawPoint>>,
+    pub(crate) holes: Option<Vec<Vec<RawPoint>>>,
+    pub(crate) points: Option<Vec<RawPoint>>,
 }
 
 #[derive(Debug, PartialEq, Deserialize)]
@@ -533,7 +533,7 @@ fn parse(text: &str, format: Format) -> Result<ScenarioFile, Kind> {
         return Err(Kind::Empty);
     }
     let batched = match format {
-        Format::Toml if text.len() >= batched::MIN_BATCHED_BYTES => batched::parse_toml(text),
+        Format::Toml => batched::parse_toml(text),
         _ => None,
     };
     if let Some(raw) = batched {

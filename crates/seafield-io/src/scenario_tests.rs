@@ -960,10 +960,6 @@ fn large_documents_parse_in_linear_time() {
     }
     let s = parse_scenario(&text, Format::Toml).unwrap();
     assert_eq!(s.obstacles.len(), n);
-    assert!(
-        text.len() > crate::batched::MIN_BATCHED_BYTES,
-        "the batched path is not tested"
-    );
     assert_eq!(
         crate::batched::parse_toml(&text),
         toml::from_str::<RawScenario>(&text).ok()

@@ -665,6 +665,14 @@ impl Scenario {
 fn validate_obstacle(i: usize, o: &Obstacle) -> Result<(), ValidationError> {
     match o {
         Obstacle::Circle(Circle { center, radius_nm }) => {
+            // The fields' paths are written out only for an error: most scenarios are
+            // thousands of circles that are all fine.
+            if finite_point("", *center)
+                .and(distance("", *radius_nm))
+                .is_ok()
+            {
+                return Ok(());
+            }
             finite_point(&format!("obstacles[{i}].center"), *center)?;
             distance(&format!("obstacles[{i}].radius"), *radius_nm)
         }
