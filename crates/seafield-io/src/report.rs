@@ -225,10 +225,59 @@ pub fn write_report<W: Write>(mut writer: W, report: &Report) -> io::Result<()> 
     // Into memory first, then one write: serde_json writes a report of 9 000 points in
     // some 200 000 small pieces, each a call through `writer` (often a `&mut dyn Write`),
     // which cost more than the formatting itself.
-    let mut buf = serde_json::to_vec_pretty(report)?;
+    let mut buf = to_pretty_json(report)?;
     buf.push(b'\n');
     writer.write_all(&buf)?;
     writer.flush()
+}
+
+/// What `serde_json::to_vec_pretty` writes for `report`, the points written here: serde's
+/// pretty printer spends some 2 000 instructions on each point (each key, colon and
+/// indent a separate write), most of writing a long route's report.
+fn to_pretty_json(report: &Report) -> serde_json::Result<Vec<u8>> {
+    const EMPTY: &[u8] = b"\n  \"points\": []\n}";
+    if report.points.is_empty() {
+        return serde_json::to_vec_pretty(report);
+    }
+    let head = Report {
+        points: Vec::new(),
+        ..report.clone()
+    };
+    let mut buf = serde_json::to_vec_pretty(&head)?;
+    if !buf.ends_with(EMPTY) {
+        // Not the layout written below (the points no longer the last key?): all by serde.
+        return serde_json::to_vec_pretty(report);
+    }
+    buf.truncate(buf.len() - 3);
+    buf.reserve(report.points.len() * 120);
+    let mut number = zmij::Buffer::new();
+    let mut field = |buf: &mut Vec<u8>, first: bool, key: &str, v: f64| {
+        buf.extend_from_slice(if first { b"\n      \"" } else { b",\n      \"" });
+        buf.extend_from_slice(key.as_bytes());
+        buf.extend_from_slice(b"\": ");
+        // serde_json writes a float as zmij's shortest form, and a non-finite one as null.
+        if v.is_finite() {
+            buf.extend_from_slice(number.format_finite(v).as_bytes());
+        } else {
+            buf.extend_from_slice(b"null");
+        }
+    };
+    for (i, p) in report.points.iter().enumerate() {
+        buf.extend_from_slice(if i == 0 { b"\n    {" } else { b",\n    {" });
+        field(&mut buf, true, "t", p.t);
+        field(&mut buf, false, "x", p.x);
+        field(&mut buf, false, "y", p.y);
+        field(&mut buf, false, "course", p.course);
+        if let Some(lat) = p.lat {
+            field(&mut buf, false, "lat", lat);
+        }
+        if let Some(lon) = p.lon {
+            field(&mut buf, false, "lon", lon);
+        }
+        buf.extend_from_slice(b"\n    }");
+    }
+    buf.extend_from_slice(b"\n  ]\n}");
+    Ok(buf)
 }
 
 /// The report as pretty-printed JSON with a final newline.
@@ -456,5 +505,21 @@ mod tests {
         // Without the frame, no trace of one.
         let json = report_to_json(&planar);
         assert!(!json.contains("lat") && !json.contains("frame"), "{json}");
+        // The points written by hand are byte for byte what serde_json writes: in the
+        // plane, in the frame, odd numbers, no points at all.
+        let mut odd = planar.clone();
+        odd.points[1].x = f64::NAN;
+        odd.points[1].y = -0.0;
+        odd.points[1].course = 1e-300;
+        odd.points[0].t = f64::INFINITY;
+        odd.points[0].lat = Some(123456789.125);
+        let mut none = planar.clone();
+        none.points.clear();
+        for r in [&planar, &report, &odd, &none] {
+            assert_eq!(
+                String::from_utf8(to_pretty_json(r).unwrap()).unwrap(),
+                serde_json::to_string_pretty(r).unwrap()
+            );
+        }
     }
 }
