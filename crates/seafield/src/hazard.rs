@@ -69,13 +69,13 @@ mod tests {
 
     #[test]
     fn a_static_hazard_ignores_time_and_a_vessel_does_not() {
-        let c = Primitive {
-            obstacle: 0,
-            shape: Shape::Circle {
+        let c = Primitive::new(
+            0,
+            Shape::Circle {
                 center: Vec2::new(0.0, 5.0),
                 radius_nm: 1.0,
             },
-        };
+        );
         let a = Vec2::new(-3.0, 0.0);
         let b = Vec2::new(3.0, 0.0);
         assert!((c.step_clearance_nm(a, b, 0.0, 1.0) - 4.0).abs() < 1e-12);

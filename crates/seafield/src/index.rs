@@ -38,12 +38,18 @@ pub enum Shape {
 }
 
 /// A circle or a polygon edge, with the index of the obstacle it belongs to.
+///
+/// Made by [`Primitive::new`], which computes its box once: the R-trees ask for it at every
+/// comparison of a bulk load and at every leaf of a query (through `rstar`'s generic
+/// corner arithmetic, that was a tenth of `seafield plan` on 3 000 circles).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Primitive {
     /// Index into the scenario's obstacles.
     pub obstacle: usize,
     /// The geometry.
     pub shape: Shape,
+    /// The box of `shape`.
+    envelope: AABB<[f64; 2]>,
 }
 
 /// Appends the primitives of obstacle `obstacle`, `o`, to `out`: a circle whole, a
@@ -51,14 +57,10 @@ pub struct Primitive {
 /// [`crate::Polygon::edges`] gives them), a line's segments (a line of one point as a
 /// circle of radius 0).
 pub fn primitives_of(obstacle: usize, o: &Obstacle, out: &mut Vec<Primitive>) {
-    let circle = |center: Vec2, radius_nm: f64| Primitive {
-        obstacle,
-        shape: Shape::Circle { center, radius_nm },
+    let circle = |center: Vec2, radius_nm: f64| {
+        Primitive::new(obstacle, Shape::Circle { center, radius_nm })
     };
-    let edge = |a: Vec2, b: Vec2| Primitive {
-        obstacle,
-        shape: Shape::Edge { a, b },
-    };
+    let edge = |a: Vec2, b: Vec2| Primitive::new(obstacle, Shape::Edge { a, b });
     match o {
         Obstacle::Circle(c) => out.push(circle(c.center, c.radius_nm)),
         Obstacle::Polygon(p) => out.extend(p.edges().map(|(a, b)| edge(a, b))),
@@ -70,6 +72,22 @@ pub fn primitives_of(obstacle: usize, o: &Obstacle, out: &mut Vec<Primitive>) {
 }
 
 impl Primitive {
+    /// The primitive `shape` of obstacle `obstacle`.
+    pub fn new(obstacle: usize, shape: Shape) -> Primitive {
+        let envelope = match shape {
+            Shape::Circle {
+                center,
+                radius_nm: r,
+            } => AABB::from_corners([center.x - r, center.y - r], [center.x + r, center.y + r]),
+            Shape::Edge { a, b } => AABB::from_corners([a.x, a.y], [b.x, b.y]),
+        };
+        Primitive {
+            obstacle,
+            shape,
+            envelope,
+        }
+    }
+
     /// Distance in Nm from `p` to this primitive's boundary (0 inside a circle), and the
     /// nearest point. For an edge the interior of its polygon is not considered.
     pub fn nearest(&self, p: Vec2) -> Nearest {
@@ -239,13 +257,7 @@ impl SelectionFunction<Primitive> for AnnulusNear {
 impl RTreeObject for Primitive {
     type Envelope = AABB<[f64; 2]>;
     fn envelope(&self) -> Self::Envelope {
-        match self.shape {
-            Shape::Circle {
-                center,
-                radius_nm: r,
-            } => AABB::from_corners([center.x - r, center.y - r], [center.x + r, center.y + r]),
-            Shape::Edge { a, b } => AABB::from_corners([a.x, a.y], [b.x, b.y]),
-        }
+        self.envelope
     }
 }
 
@@ -642,12 +654,45 @@ impl<'a> ObstacleIndex<'a> {
     /// primitive so far: `O(log n)` primitives however far the bound reaches, where a query
     /// of the box grown by the bound lists every edge of a coast within it (a route 13 Nm
     /// off a coast of 10⁶ vertices: 10⁵ edges per segment).
+    ///
+    /// The query is chosen by what the bound holds: a finite bound's box (the segment's,
+    /// grown by the bound) is listed first, and when it holds no more than
+    /// [`WALK_AFTER`] primitives they are the answer (a route among small circles: a
+    /// plain box query costs a third of the walk); the walk only past that.
     pub fn segment_nearest_walk(&self, a: Vec2, b: Vec2, bound_nm: f64) -> Option<ClearanceTo> {
         if let Some(i) = self.containing(a).or_else(|| self.containing(b)) {
             return Some(ClearanceTo {
                 clearance_nm: 0.0,
                 obstacle: i,
             });
+        }
+        if bound_nm.is_finite() {
+            // A primitive nearer than the bound to some point of the segment has a point
+            // within the bound of it, so inside the grown box (grown by a hair more).
+            let r = bound_nm * (1.0 + 1e-9) + 1e-12 * (1.0 + a.norm().max(b.norm()));
+            let env = AABB::from_corners(
+                [a.x.min(b.x) - r, a.y.min(b.y) - r],
+                [a.x.max(b.x) + r, a.y.max(b.y) + r],
+            );
+            let mut best: Option<ClearanceTo> = None;
+            let mut listed = 0;
+            for prim in self.primitives.locate_in_envelope_intersecting(&env) {
+                listed += 1;
+                if listed > WALK_AFTER {
+                    best = None;
+                    break;
+                }
+                let c = prim.segment_clearance_nm(a, b);
+                if c < best.map_or(bound_nm, |x| x.clearance_nm) {
+                    best = Some(ClearanceTo {
+                        clearance_nm: c,
+                        obstacle: prim.obstacle,
+                    });
+                }
+            }
+            if listed <= WALK_AFTER {
+                return best;
+            }
         }
         let mut walk = SegmentWalk {
             a,
@@ -668,6 +713,113 @@ impl<'a> ObstacleIndex<'a> {
         })
     }
 
+    /// The closest approach of the polyline `points` to any obstacle, and the first segment
+    /// that has it (`None` without segments or obstacles): for each segment in turn, what
+    /// [`ObstacleIndex::segment_nearest_walk`] finds below the closest approach so far.
+    ///
+    /// Once that bound is known, runs of [`POLYLINE_RUN`] segments share one query: the
+    /// primitives in the run's box grown by the bound (every one nearer than the bound to
+    /// some segment of the run is among them) are listed once and measured against each
+    /// segment, where a query per segment cost five times as much on a route of short
+    /// steps. A box of more than [`WALK_AFTER`] primitives (a coast) is left to the walk.
+    pub fn polyline_nearest(&self, points: &[Vec2]) -> Option<(ClearanceTo, usize)> {
+        let segments = points.len().saturating_sub(1);
+        let mut best: Option<(ClearanceTo, usize)> = None;
+        let mut listed: Vec<&Primitive> = Vec::new();
+        // Whether the last segment's end is inside a polygon: the next segment's start.
+        let mut inside_prev: Option<Option<usize>> = None;
+        let mut i = 0;
+        while i < segments {
+            let end = (i + POLYLINE_RUN).min(segments);
+            let bound = best.map_or(f64::INFINITY, |(c, _)| c.clearance_nm);
+            if bound <= 0.0 {
+                // Nothing is nearer than inside.
+                break;
+            }
+            if !(bound.is_finite() && self.list_near(&points[i..=end], bound, &mut listed)) {
+                for s in i..end {
+                    let bound = best.map_or(f64::INFINITY, |(c, _)| c.clearance_nm);
+                    if let Some(c) = self.segment_nearest_walk(points[s], points[s + 1], bound) {
+                        if c.clearance_nm < bound {
+                            best = Some((c, s));
+                        }
+                    }
+                }
+                inside_prev = None;
+                i = end;
+                continue;
+            }
+            for s in i..end {
+                let (a, b) = (points[s], points[s + 1]);
+                let bound = best.map_or(f64::INFINITY, |(c, _)| c.clearance_nm);
+                let inside_a = inside_prev.unwrap_or_else(|| self.containing(a));
+                let inside_b = self.containing(b);
+                inside_prev = Some(inside_b);
+                if let Some(o) = inside_a.or(inside_b) {
+                    if bound > 0.0 {
+                        best = Some((
+                            ClearanceTo {
+                                clearance_nm: 0.0,
+                                obstacle: o,
+                            },
+                            s,
+                        ));
+                    }
+                    continue;
+                }
+                let mut found: Option<ClearanceTo> = None;
+                for prim in &listed {
+                    let c = prim.segment_clearance_nm(a, b);
+                    if c < found.map_or(bound, |f| f.clearance_nm) {
+                        found = Some(ClearanceTo {
+                            clearance_nm: c,
+                            obstacle: prim.obstacle,
+                        });
+                    }
+                }
+                if let Some(c) = found {
+                    best = Some((c, s));
+                }
+            }
+            i = end;
+        }
+        if segments == 0 {
+            if let Some(&p) = points.first() {
+                return self.nearest(p).map(|c| (c, 0));
+            }
+        }
+        best
+    }
+
+    /// Lists into `out` the primitives whose boxes meet the box of `points` grown by
+    /// `bound_nm` (and a hair): false, and `out` cleared, when they are more than
+    /// [`WALK_AFTER`].
+    fn list_near<'s>(
+        &'s self,
+        points: &[Vec2],
+        bound_nm: f64,
+        out: &mut Vec<&'s Primitive>,
+    ) -> bool {
+        out.clear();
+        let (mut lo, mut hi) = (points[0], points[0]);
+        let mut far: f64 = 0.0;
+        for p in points {
+            lo = Vec2::new(lo.x.min(p.x), lo.y.min(p.y));
+            hi = Vec2::new(hi.x.max(p.x), hi.y.max(p.y));
+            far = far.max(p.norm());
+        }
+        let r = bound_nm * (1.0 + 1e-9) + 1e-12 * (1.0 + far);
+        let env = AABB::from_corners([lo.x - r, lo.y - r], [hi.x + r, hi.y + r]);
+        for prim in self.primitives.locate_in_envelope_intersecting(&env) {
+            if out.len() == WALK_AFTER {
+                out.clear();
+                return false;
+            }
+            out.push(prim);
+        }
+        true
+    }
+
     /// Number of primitives (circles plus polygon edges).
     pub fn len(&self) -> usize {
         self.primitives.size()
@@ -678,6 +830,15 @@ impl<'a> ObstacleIndex<'a> {
         self.primitives.size() == 0
     }
 }
+
+/// Segments of a polyline that [`ObstacleIndex::polyline_nearest`] measures against one
+/// listing of the primitives near them.
+pub const POLYLINE_RUN: usize = 32;
+
+/// Primitives in the box of a bounded [`ObstacleIndex::segment_nearest_walk`] beyond
+/// which the box query gives up for the walk: a box that holds more is most likely a
+/// stretch of coast, where the walk's `O(log n)` wins.
+pub const WALK_AFTER: usize = 32;
 
 /// The walk of [`ObstacleIndex::segment_nearest_walk`].
 struct SegmentWalk {
@@ -880,8 +1041,9 @@ mod tests {
             if brute_seg > 0.01 {
                 assert_eq!(index.segment_nearest_below(a, b, brute_seg - 0.01), None);
             }
-            // The walk gives the same clearance, bounded or not.
-            for bound in [f64::INFINITY, brute_seg + 0.5] {
+            // The walk gives the same clearance, bounded or not (a box of few primitives
+            // listed, a box of many walked).
+            for bound in [f64::INFINITY, brute_seg + 0.5, brute_seg + 30.0] {
                 let walked = index.segment_nearest_walk(a, b, bound).unwrap();
                 assert!(
                     (brute_seg - walked.clearance_nm).abs() < 1e-12,
@@ -944,6 +1106,54 @@ mod tests {
                 .segments()
                 .map(|(a, b)| point_segment_distance(p, a, b))
                 .fold(f64::INFINITY, f64::min),
+        }
+    }
+
+    #[test]
+    fn polyline_nearest_is_the_least_of_a_scan_of_every_segment() {
+        // Random walks of short steps among small circles (listed per run), past a coast
+        // and into a lagoon's polygon (walked), starting inside a polygon.
+        for (seed, obstacles) in [(1u64, field(4)), (2, chart(5)), (3, chart(6))] {
+            let index = ObstacleIndex::new(&obstacles);
+            let mut s = seed;
+            for walk in 0..12 {
+                let mut p = Vec2::new(rng(&mut s) * 44.0 - 2.0, rng(&mut s) * 44.0 - 2.0);
+                let mut points = vec![p];
+                let steps = [0, 1, 5, 33, 200][walk % 5];
+                for _ in 0..steps {
+                    p = p + Vec2::new(rng(&mut s) - 0.5, rng(&mut s) - 0.5) * 0.4;
+                    points.push(p);
+                }
+                let scan = |a: Vec2, b: Vec2| {
+                    obstacles
+                        .iter()
+                        .map(|o| o.segment_clearance_nm(a, b))
+                        .fold(f64::INFINITY, f64::min)
+                };
+                let got = index.polyline_nearest(&points).unwrap();
+                if points.len() == 1 {
+                    let brute = obstacles
+                        .iter()
+                        .map(|o| o.clearance_nm(points[0]))
+                        .fold(f64::INFINITY, f64::min);
+                    assert!((got.0.clearance_nm - brute).abs() < 1e-12);
+                    continue;
+                }
+                let each: Vec<f64> = points.windows(2).map(|w| scan(w[0], w[1])).collect();
+                let least = each.iter().copied().fold(f64::INFINITY, f64::min);
+                assert!(
+                    (got.0.clearance_nm - least).abs() < 1e-12,
+                    "{seed} {walk}: {} vs {least}",
+                    got.0.clearance_nm
+                );
+                // The first segment that comes that near, and an obstacle that does.
+                let first = each.iter().position(|&c| c <= least + 1e-12).unwrap();
+                assert_eq!(got.1, first, "{seed} {walk}");
+                let (a, b) = (points[got.1], points[got.1 + 1]);
+                assert!(
+                    (obstacles[got.0.obstacle].segment_clearance_nm(a, b) - least).abs() < 1e-12
+                );
+            }
         }
     }
 

@@ -47,30 +47,13 @@ pub fn evaluate(points: &[TrajectoryPoint], obstacles: &[Obstacle]) -> RouteMetr
 /// [`crate::Planner::index`]): a chart of a million vertices is indexed once.
 pub fn evaluate_with(points: &[TrajectoryPoint], index: &ObstacleIndex<'_>) -> RouteMetrics {
     let pos: Vec<Vec2> = points.iter().map(|p| p.position).collect();
-    let mut min_clearance: Option<MinClearance> = None;
-    let consider =
-        |best: &mut Option<MinClearance>, c: Option<crate::index::ClearanceTo>, segment: usize| {
-            if let Some(c) = c {
-                if best.is_none_or(|m| c.clearance_nm < m.clearance_nm) {
-                    *best = Some(MinClearance {
-                        clearance_nm: c.clearance_nm,
-                        obstacle: c.obstacle,
-                        segment,
-                    });
-                }
-            }
-        };
-    if pos.len() == 1 {
-        consider(&mut min_clearance, index.nearest(pos[0]), 0);
-    }
-    for (i, w) in pos.windows(2).enumerate() {
-        let bound = min_clearance.map_or(f64::INFINITY, |m| m.clearance_nm);
-        consider(
-            &mut min_clearance,
-            index.segment_nearest_walk(w[0], w[1], bound),
-            i,
-        );
-    }
+    let min_clearance = index
+        .polyline_nearest(&pos)
+        .map(|(c, segment)| MinClearance {
+            clearance_nm: c.clearance_nm,
+            obstacle: c.obstacle,
+            segment,
+        });
     let max_course_change_deg = points
         .windows(2)
         .map(|w| turn_deg(w[0].course_deg, w[1].course_deg).abs())

@@ -251,13 +251,13 @@ impl Guide {
                 Obstacle::Circle(c) => {
                     let r = c.radius_nm.max(0.0);
                     circles.push((c.center, r));
-                    primitives.push(Primitive {
-                        obstacle: i,
-                        shape: Shape::Circle {
+                    primitives.push(Primitive::new(
+                        i,
+                        Shape::Circle {
                             center: c.center,
                             radius_nm: r,
                         },
-                    });
+                    ));
                 }
                 Obstacle::Polygon(p) => {
                     let mut start = primitives.len();

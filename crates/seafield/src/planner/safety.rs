@@ -105,29 +105,29 @@ mod tests {
 
     #[test]
     fn annulus_distance_of_circles_and_edges() {
-        let c = Primitive {
-            obstacle: 0,
-            shape: Shape::Circle {
+        let c = Primitive::new(
+            0,
+            Shape::Circle {
                 center: Vec2::new(5.0, 0.0),
                 radius_nm: 0.5,
             },
-        };
+        );
         assert!((annulus_distance(&c, Vec2::ZERO, 1.0, 2.0) - 2.5).abs() < 1e-12);
-        let inside = Primitive {
-            obstacle: 0,
-            shape: Shape::Circle {
+        let inside = Primitive::new(
+            0,
+            Shape::Circle {
                 center: Vec2::ZERO,
                 radius_nm: 0.2,
             },
-        };
+        );
         assert!((annulus_distance(&inside, Vec2::ZERO, 1.0, 2.0) - 0.8).abs() < 1e-12);
-        let e = Primitive {
-            obstacle: 0,
-            shape: Shape::Edge {
+        let e = Primitive::new(
+            0,
+            Shape::Edge {
                 a: Vec2::new(-3.0, 1.5),
                 b: Vec2::new(3.0, 1.5),
             },
-        };
+        );
         assert_eq!(annulus_distance(&e, Vec2::ZERO, 1.0, 2.0), 0.0);
     }
 }
