@@ -203,7 +203,10 @@ impl Search<'_> {
             }
             for &gi in &near {
                 let grp = &groups[gi as usize];
-                if norm(grp.center - p) - grp.rho > shadow.max || beyond(grp) {
+                if norm(grp.center - p) - grp.rho > shadow.max
+                    || beyond(grp)
+                    || shadow.hides_disc(p, grp.center, grp.rho)
+                {
                     continue;
                 }
                 self.level.candidates(grp, p, 0.0, &mut cands);

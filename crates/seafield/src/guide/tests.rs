@@ -727,3 +727,36 @@ fn a_search_within_a_length_finds_the_same_path_or_none() {
             .is_none()
     );
 }
+
+#[test]
+fn a_disc_hidden_whole_has_every_point_on_it_hidden() {
+    // Random wedges shadowed by random discs: whenever a disc is hidden whole, each point
+    // of its circle (where a group's vertices are) is hidden one by one too.
+    let mut s = 17u64;
+    let (mut whole, mut tried) = (0, 0);
+    for _ in 0..3000 {
+        let p = Vec2::new(rng(&mut s) * 20.0 - 10.0, rng(&mut s) * 20.0 - 10.0);
+        let lo = dir(rng(&mut s) * TAU);
+        let span = 0.05 + rng(&mut s) * 2.5;
+        let mut shadow = Shadow::default();
+        shadow.reset(lo, span, 32);
+        let inside = |s: &mut u64| rotate(lo, rng(s) * span);
+        for _ in 0..1 + (rng(&mut s) * 12.0) as usize {
+            let at = p + inside(&mut s) * (0.5 + rng(&mut s) * 5.0);
+            shadow.add(p, at, 0.05 + rng(&mut s) * 2.0);
+        }
+        shadow.finish();
+        let center = p + inside(&mut s) * (1.0 + rng(&mut s) * 30.0);
+        let radius = 0.01 + rng(&mut s) * 1.5;
+        tried += 1;
+        if shadow.hides_disc(p, center, radius) {
+            whole += 1;
+            for k in 0..96 {
+                let q = center + dir(TAU * k as f64 / 96.0) * radius;
+                let u = q - p;
+                assert!(shadow.hides(u, norm(u)), "{p:?} {center:?} {radius} {k}");
+            }
+        }
+    }
+    assert!(whole > 100 && whole < tried, "{whole} of {tried}");
+}

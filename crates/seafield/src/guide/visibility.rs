@@ -311,6 +311,34 @@ impl Shadow {
         len > self.min && self.hidden(self.angle(u), len)
     }
 
+    /// True when [`Shadow::hides`] is true of every point within `radius` of `center` as
+    /// seen from `p` (a group's vertices, all at `rho` from its centre): one angle for the
+    /// group, where its candidates cost a tangent computation and an angle each, and most
+    /// groups seen down a long corridor are wholly behind nearer ones. Only for a wedge
+    /// below π, and only when every bin the disc's directions (widened by far more than
+    /// rounding) can fall in has a horizon nearer than the disc's nearest point.
+    pub(super) fn hides_disc(&self, p: Vec2, center: Vec2, radius: f64) -> bool {
+        if self.span > PI || self.width <= 0.0 || self.horizon.is_empty() {
+            return false;
+        }
+        let v = center - p;
+        let d = norm(v);
+        let near = d - radius - 1e-9 * (d + radius);
+        if !(near > self.min) || radius >= d {
+            return false;
+        }
+        let half = (radius / d).asin() + 1e-9;
+        let ac = self.angle(v);
+        let (a0, a1) = (ac - half, ac + half);
+        if !(a0 >= 0.0 && a1 < self.span) {
+            return false;
+        }
+        let last = self.horizon.len() - 1;
+        let b0 = ((a0 / self.width) as usize).min(last);
+        let b1 = ((a1 / self.width) as usize).min(last);
+        self.horizon[b0..=b1].iter().all(|&h| near > h)
+    }
+
     /// True when a point at angle `a` and distance `len` is surely hidden.
     pub(super) fn hidden(&self, a: f64, len: f64) -> bool {
         if !(a >= 0.0 && a < self.span) {
