@@ -30,9 +30,15 @@ use crate::scenario::{RawObstacle, RawPoint};
 pub(crate) fn obstacle_tables(text: &str) -> Option<Vec<RawObstacle>> {
     let mut out = Vec::new();
     let mut current: Option<RawObstacle> = None;
-    for line in text.split('\n') {
+    let mut rest = text;
+    while !rest.is_empty() {
+        let (line, next) = match rest.find('\n') {
+            Some(i) => (&rest[..i], &rest[i + 1..]),
+            None => (rest, ""),
+        };
+        rest = next;
         let line = line.strip_suffix('\r').unwrap_or(line);
-        let t = line.trim_matches([' ', '\t']);
+        let t = line.trim_matches(|c| c == ' ' || c == '\t');
         if t.is_empty() {
             continue;
         }
@@ -42,13 +48,19 @@ pub(crate) fn obstacle_tables(text: &str) -> Option<Vec<RawObstacle>> {
             continue;
         }
         let o = current.as_mut()?;
-        let (key, value) = t.split_once('=')?;
+        let key_len = t.bytes().take_while(u8::is_ascii_lowercase).count();
         let mut c = Cursor {
-            b: value.as_bytes(),
-            i: 0,
+            s: t,
+            b: t.as_bytes(),
+            i: key_len,
         };
         c.blank();
-        match key.trim_end_matches([' ', '\t']) {
+        if c.peek() != Some(b'=') {
+            return None;
+        }
+        c.i += 1;
+        c.blank();
+        match &t[..key_len] {
             "kind" => set(&mut o.kind, c.string()?.to_owned())?,
             "center" => set(&mut o.center, c.point()?)?,
             "radius" => set(&mut o.radius, c.number()?)?,
@@ -67,6 +79,11 @@ pub(crate) fn obstacle_tables(text: &str) -> Option<Vec<RawObstacle>> {
     (!out.is_empty()).then_some(out)
 }
 
+/// 10^0 … 10^15, each exact in an `f64`.
+const POWERS_OF_TEN: [f64; 16] = [
+    1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9, 1e10, 1e11, 1e12, 1e13, 1e14, 1e15,
+];
+
 /// Sets a key once: a key given twice is an error of the `toml` crate's to give.
 fn set<T>(slot: &mut Option<T>, value: T) -> Option<()> {
     if slot.is_some() {
@@ -76,8 +93,9 @@ fn set<T>(slot: &mut Option<T>, value: T) -> Option<()> {
     Some(())
 }
 
-/// A position in one value's bytes.
+/// A position in one line.
 struct Cursor<'a> {
+    s: &'a str,
     b: &'a [u8],
     i: usize,
 }
@@ -105,18 +123,22 @@ impl<'a> Cursor<'a> {
     /// A decimal integer or float: `[+-]?(0|[1-9][0-9]*)(\.[0-9]+)?([eE][+-]?[0-9]+)?`.
     fn number(&mut self) -> Option<f64> {
         let from = self.i;
+        let negative = self.peek() == Some(b'-');
         if matches!(self.peek(), Some(b'+' | b'-')) {
             self.i += 1;
         }
         let first = self.peek();
+        let int_from = self.i;
         let int = self.digits();
         if int == 0 || (int > 1 && first == Some(b'0')) {
             return None;
         }
         let mut float = false;
+        let mut frac = 0;
         if self.peek() == Some(b'.') {
             self.i += 1;
-            if self.digits() == 0 {
+            frac = self.digits();
+            if frac == 0 {
                 return None;
             }
             float = true;
@@ -131,8 +153,21 @@ impl<'a> Cursor<'a> {
             }
             float = true;
         }
-        // ASCII only, so a `str`.
-        let literal = std::str::from_utf8(&self.b[from..self.i]).ok()?;
+        if float && self.exponent_free(from) {
+            // Clinger's fast path, as `str::parse` takes it too: at most 15 digits are an
+            // exact integer m, 10^frac is exact, and one division rounds m / 10^frac
+            // correctly, which is the correctly rounded value of the literal.
+            if int + frac <= 15 {
+                let mut m: u64 = 0;
+                for &d in self.b[int_from..self.i].iter().filter(|&&d| d != b'.') {
+                    m = 10 * m + u64::from(d - b'0');
+                }
+                let v = m as f64 / POWERS_OF_TEN[frac];
+                return Some(if negative { -v } else { v });
+            }
+        }
+        // ASCII at char boundaries of the line.
+        let literal = &self.s[from..self.i];
         if float {
             // The toml crate refuses a float that overflows: let it say so.
             literal.parse::<f64>().ok().filter(|v| v.is_finite())
@@ -141,6 +176,11 @@ impl<'a> Cursor<'a> {
         } else {
             None
         }
+    }
+
+    /// True when the number from `from` to here has no exponent.
+    fn exponent_free(&self, from: usize) -> bool {
+        !self.b[from..self.i].iter().any(|&c| c == b'e' || c == b'E')
     }
 
     /// A basic string without escapes or control characters.
@@ -159,8 +199,8 @@ impl<'a> Cursor<'a> {
             }
         }
         self.i = j + 1;
-        // Cut at ASCII quotes of a `str`: still UTF-8.
-        std::str::from_utf8(&self.b[from..j]).ok()
+        // Cut at ASCII quotes of a `str`: char boundaries.
+        self.s.get(from..j)
     }
 
     /// `[` items `]` on one line, without a trailing comma.
@@ -298,5 +338,36 @@ mod tests {
             }
         }
         assert!(answered > 1000, "{answered}");
+    }
+
+    #[test]
+    fn decimals_read_to_the_same_bits_as_the_toml_crate_reads_them() {
+        // Up to 15 digits by one division, more by str::parse: the same f64 either way.
+        use std::fmt::Write;
+        let mut state = 0x1234_5678_9abc_def1_u64;
+        let mut text = String::new();
+        for k in 0..3000 {
+            state ^= state << 13;
+            state ^= state >> 7;
+            state ^= state << 17;
+            let digits = 1 + (state % 19) as u32;
+            let m = (state >> 8) % 10u64.pow(digits.min(18));
+            let frac = (state >> 3) as usize % (digits as usize + 1);
+            let s = format!("{m:0>width$}", width = frac + 1);
+            let (int, dec) = s.split_at(s.len() - frac);
+            let sign = ["", "-", "+"][k % 3];
+            let lit = if frac == 0 {
+                format!("{sign}{int}.0")
+            } else {
+                format!("{sign}{int}.{dec}")
+            };
+            write!(text, "[[obstacles]]\nradius = {lit}\n").unwrap();
+        }
+        let fast = obstacle_tables(&text).unwrap();
+        let slow = by_toml(&text).unwrap();
+        for (f, t) in fast.iter().zip(&slow) {
+            assert_eq!(f.radius.map(f64::to_bits), t.radius.map(f64::to_bits));
+        }
+        assert_eq!(fast.len(), 3000);
     }
 }

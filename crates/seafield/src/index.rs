@@ -331,7 +331,11 @@ impl PointDistance for ObstacleBox {
 pub struct ObstacleIndex<'a> {
     obstacles: &'a [Obstacle],
     primitives: RTree<Primitive>,
-    boxes: RTree<ObstacleBox>,
+    /// Every obstacle's box, to count the obstacles near a point ([`ObstacleIndex::
+    /// nearest_each`]); `None` when every obstacle is a circle, one primitive each, and
+    /// the primitives' tree counts them (a second tree of the same circles cost as much to
+    /// build as the first).
+    boxes: Option<RTree<ObstacleBox>>,
     /// The polygons' boxes alone, for containment: a field of circles then asks an empty
     /// tree, not one of every circle, whether a point is inside something.
     polygons: RTree<ObstacleBox>,
@@ -367,7 +371,8 @@ impl<'a> ObstacleIndex<'a> {
         ObstacleIndex {
             obstacles,
             primitives: RTree::bulk_load(prims),
-            boxes: RTree::bulk_load(boxes),
+            boxes: (!obstacles.iter().all(|o| matches!(o, Obstacle::Circle(_))))
+                .then(|| RTree::bulk_load(boxes)),
             polygons: RTree::bulk_load(polygons),
         }
     }
@@ -502,7 +507,16 @@ impl<'a> ObstacleIndex<'a> {
         let q = [p.x, p.y];
         // Widened a little, so that rounding cannot leave out an obstacle that is found.
         let wide = range_nm * (1.0 + 1e-9);
-        let candidates = self.boxes.locate_within_distance(q, wide * wide).count();
+        // Circles alone are counted by their own distance, which is never less than their
+        // boxes': the count of those within the range is no larger, and every one is met
+        // by the walk all the same (the walk's bound only tightens once all are met).
+        let candidates = match &self.boxes {
+            Some(boxes) => boxes.locate_within_distance(q, wide * wide).count(),
+            None => self
+                .primitives
+                .locate_within_distance(q, wide * wide)
+                .count(),
+        };
         if candidates == 0 {
             return;
         }
@@ -1159,8 +1173,22 @@ mod tests {
 
     #[test]
     fn nearest_each_matches_a_scan_of_every_obstacle() {
-        let obstacles = chart(3);
-        let index = ObstacleIndex::new(&obstacles);
+        // A chart, and circles alone (counted through the primitives' tree).
+        let circles: Vec<Obstacle> = field(8)
+            .into_iter()
+            .filter(|o| matches!(o, Obstacle::Circle(_)))
+            .collect();
+        for obstacles in [chart(3), circles] {
+            nearest_each_matches_a_scan_of(&obstacles);
+        }
+    }
+
+    fn nearest_each_matches_a_scan_of(obstacles: &[Obstacle]) {
+        let index = ObstacleIndex::new(obstacles);
+        assert_eq!(
+            index.boxes.is_none(),
+            obstacles.iter().all(|o| matches!(o, Obstacle::Circle(_)))
+        );
         let mut s = 5u64;
         let mut got = Vec::new();
         let mut within = Vec::new();
