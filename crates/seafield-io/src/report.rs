@@ -251,10 +251,9 @@ fn to_pretty_json(report: &Report) -> serde_json::Result<Vec<u8>> {
     buf.truncate(buf.len() - 3);
     buf.reserve(report.points.len() * 120);
     let mut number = zmij::Buffer::new();
-    let mut field = |buf: &mut Vec<u8>, first: bool, key: &str, v: f64| {
-        buf.extend_from_slice(if first { b"\n      \"" } else { b",\n      \"" });
-        buf.extend_from_slice(key.as_bytes());
-        buf.extend_from_slice(b"\": ");
+    // Each key with what goes before it, in one piece.
+    let mut field = |buf: &mut Vec<u8>, key: &[u8], v: f64| {
+        buf.extend_from_slice(key);
         // serde_json writes a float as zmij's shortest form, and a non-finite one as null.
         if v.is_finite() {
             buf.extend_from_slice(number.format_finite(v).as_bytes());
@@ -264,15 +263,15 @@ fn to_pretty_json(report: &Report) -> serde_json::Result<Vec<u8>> {
     };
     for (i, p) in report.points.iter().enumerate() {
         buf.extend_from_slice(if i == 0 { b"\n    {" } else { b",\n    {" });
-        field(&mut buf, true, "t", p.t);
-        field(&mut buf, false, "x", p.x);
-        field(&mut buf, false, "y", p.y);
-        field(&mut buf, false, "course", p.course);
+        field(&mut buf, b"\n      \"t\": ", p.t);
+        field(&mut buf, b",\n      \"x\": ", p.x);
+        field(&mut buf, b",\n      \"y\": ", p.y);
+        field(&mut buf, b",\n      \"course\": ", p.course);
         if let Some(lat) = p.lat {
-            field(&mut buf, false, "lat", lat);
+            field(&mut buf, b",\n      \"lat\": ", lat);
         }
         if let Some(lon) = p.lon {
-            field(&mut buf, false, "lon", lon);
+            field(&mut buf, b",\n      \"lon\": ", lon);
         }
         buf.extend_from_slice(b"\n    }");
     }
