@@ -1135,7 +1135,7 @@ mod tests {
                 let mut points = vec![p];
                 let steps = [0, 1, 5, 33, 200][walk % 5];
                 for _ in 0..steps {
-                    p = p + Vec2::new(rng(&mut s) - 0.5, rng(&mut s) - 0.5) * 0.4;
+                    p += Vec2::new(rng(&mut s) - 0.5, rng(&mut s) - 0.5) * 0.4;
                     points.push(p);
                 }
                 let scan = |a: Vec2, b: Vec2| {

@@ -324,7 +324,7 @@ impl Shadow {
         let v = center - p;
         let d = norm(v);
         let near = d - radius - 1e-9 * (d + radius);
-        if !(near > self.min) || radius >= d {
+        if near.is_nan() || near <= self.min || radius >= d {
             return false;
         }
         let half = (radius / d).asin() + 1e-9;
