@@ -928,6 +928,17 @@ fn worst(v: &[f64]) -> Option<f64> {
     v.iter().copied().reduce(f64::max)
 }
 
+/// Below this mean turning of the references, degrees per route, they are straight lines
+/// (an encounter's start heads at its goal: its reference turns by rounding, 1e-14°) and
+/// a ratio to them would mean nothing.
+const MIN_REFERENCE_TURNING_DEG: f64 = 0.01;
+
+/// The routes' total turning over their references', from (route's sum, reference's sum,
+/// routes counted); `None` where the references are straight lines.
+fn turning_ratio((route, reference, count): (f64, f64, usize)) -> Option<f64> {
+    (count > 0 && reference > MIN_REFERENCE_TURNING_DEG * count as f64).then(|| route / reference)
+}
+
 fn aggregate<'a>(name: &str, rows: impl Iterator<Item = &'a Row> + Clone) -> Aggregate {
     let mut a = Aggregate {
         category: name.to_owned(),
@@ -939,8 +950,9 @@ fn aggregate<'a>(name: &str, rows: impl Iterator<Item = &'a Row> + Clone) -> Agg
         ..Aggregate::default()
     };
     let (mut ratios, mut turns, mut times) = (Vec::new(), Vec::new(), Vec::new());
-    let mut turning = (0.0, 0.0);
-    let mut from_start = (0.0, 0.0);
+    // (route's, reference's, routes counted)
+    let mut turning = (0.0, 0.0, 0usize);
+    let mut from_start = (0.0, 0.0, 0usize);
     for r in rows {
         a.scenarios += 1;
         let reached = r.status == "reached";
@@ -982,10 +994,12 @@ fn aggregate<'a>(name: &str, rows: impl Iterator<Item = &'a Row> + Clone) -> Agg
             if let Some(g) = r.shortest_turning_deg {
                 turning.0 += r.turning_deg;
                 turning.1 += g;
+                turning.2 += 1;
             }
             if let Some(g) = r.shortest_turning_from_start_deg {
                 from_start.0 += r.turning_from_start_deg;
                 from_start.1 += g;
+                from_start.2 += 1;
             }
         }
         times.push(r.plan_time_us / 1000.0);
@@ -995,8 +1009,8 @@ fn aggregate<'a>(name: &str, rows: impl Iterator<Item = &'a Row> + Clone) -> Agg
     a.length_ratio_worst = worst(&ratios);
     a.max_course_change_mean_deg = mean(&turns);
     a.max_course_change_worst_deg = worst(&turns);
-    a.turning_ratio = (turning.1 > 0.0).then(|| turning.0 / turning.1);
-    a.turning_from_start_ratio = (from_start.1 > 0.0).then(|| from_start.0 / from_start.1);
+    a.turning_ratio = turning_ratio(turning);
+    a.turning_from_start_ratio = turning_ratio(from_start);
     a.plan_time_mean_ms = mean(&times);
     a
 }
@@ -1252,6 +1266,14 @@ fn row_label(r: &Row, generated: &mut Hints) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn a_turning_ratio_needs_references_that_turn() {
+        // Encounters' references are straight lines that turn by rounding only.
+        assert_eq!(turning_ratio((3000.0, 71.0 * 1e-14, 71)), None);
+        assert_eq!(turning_ratio((10.0, 0.0, 0)), None);
+        assert_eq!(turning_ratio((90.0, 45.0, 2)), Some(2.0));
+    }
 
     #[test]
     fn file_names_give_categories_and_order() {
