@@ -84,6 +84,11 @@ fn generated(category: &str, seed: u64) -> Scenario {
     generate_encounter(c, seed).scenario
 }
 
+/// The route's length, Nm.
+fn route_length_nm(p: &Plan) -> f64 {
+    seafield::metrics::evaluate(&p.points, &[]).path_length_nm
+}
+
 fn planned(s: &Scenario) -> Plan {
     let p = plan(s).expect("valid scenario");
     assert!(p.outcome.is_reached(), "not reached: {:?}", p.outcome);
@@ -505,11 +510,7 @@ fn a_give_way_ship_resumes_once_the_other_is_past_and_clear() {
     let s = generated("three-ship+obstacles", 8997838849176845732);
     let p = planned(&s);
     let straight = s.ship.position.distance(s.goal.position);
-    let length: f64 = p
-        .points
-        .windows(2)
-        .map(|w| w[0].position.distance(w[1].position))
-        .sum();
+    let length = route_length_nm(&p);
     assert!(
         length < 2.0 * straight,
         "{length} Nm for {straight} Nm in a straight line"
@@ -533,11 +534,7 @@ fn an_alteration_that_runs_alongside_the_other_ship_is_not_held() {
     let s = generated("crossing-stand-on+obstacles", 1458330674759533028);
     let p = planned(&s);
     let straight = s.ship.position.distance(s.goal.position);
-    let length: f64 = p
-        .points
-        .windows(2)
-        .map(|w| w[0].position.distance(w[1].position))
-        .sum();
+    let length = route_length_nm(&p);
     assert!(
         length < 4.0 * straight,
         "{length} Nm for {straight} Nm in a straight line"
