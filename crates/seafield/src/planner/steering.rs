@@ -26,7 +26,11 @@ impl Steps<'_, '_> {
             n.clear_nm = p
                 .index
                 .clear_within_nm(self.position, p.nearby_nm + margin, n.field_nm);
-            n.valid_nm = (n.clear_nm - p.nearby_nm).max(margin);
+            // Loaded again before the field could need an obstacle (within its range) that
+            // the load did not list: the field's list is made only at a load, and without
+            // one every force would ask the index (half the long route's steps did).
+            let reach_nm = p.nearby_nm.max(p.scenario.planner.detection_range_nm);
+            n.valid_nm = (n.clear_nm - reach_nm).max(margin);
         } else {
             n.clear_nm = 0.0;
             n.valid_nm = margin;
