@@ -225,6 +225,10 @@ fn segment_box_distance(a: Vec2, b: Vec2, envelope: &AABB<[f64; 2]>) -> f64 {
         .fold(ends, f64::min)
 }
 
+/// How many primitives near an annulus [`ObstacleIndex::annulus_near_bound`] looks at for
+/// its bound: more finds a nearer one (a longer skip) at the cost of a longer walk.
+const ANNULUS_HITS: usize = 4;
+
 /// Selects the primitives nearer than `clearance` to an annulus
 /// ([`ObstacleIndex::annulus_near`]).
 struct AnnulusNear {
@@ -494,6 +498,40 @@ impl<'a> ObstacleIndex<'a> {
             .locate_with_selection_function(sel)
             .next()
             .is_some()
+    }
+
+    /// As [`ObstacleIndex::annulus_near`], with a bound on how near: `None` when no
+    /// primitive comes nearer than `clearance_nm` to the annulus, else the least distance
+    /// of the first few primitives that do ([`ANNULUS_HITS`] of them, or fewer once one
+    /// meets the annulus). The annulus's true clearance is at most that; since a distance
+    /// changes by at most the shift, the same annulus moved by `s` Nm comes within
+    /// `bound + s` of that primitive, which lets a caller skip annuli that cannot be clear.
+    pub fn annulus_near_bound(
+        &self,
+        center: Vec2,
+        inner_nm: f64,
+        outer_nm: f64,
+        clearance_nm: f64,
+    ) -> Option<f64> {
+        let sel = AnnulusNear {
+            center,
+            inner: inner_nm,
+            outer: outer_nm,
+            clearance: clearance_nm,
+        };
+        let mut least: Option<f64> = None;
+        for prim in self
+            .primitives
+            .locate_with_selection_function(sel)
+            .take(ANNULUS_HITS)
+        {
+            let d = prim.annulus_distance_nm(center, inner_nm, outer_nm);
+            least = Some(least.map_or(d, |l: f64| l.min(d)));
+            if d <= 0.0 {
+                break;
+            }
+        }
+        least
     }
 
     /// Appends to `out` every primitive whose clearance from `p` is at most `range_nm`
@@ -1376,6 +1414,15 @@ mod tests {
                 "annulus at {a:?}"
             );
             near_annuli += usize::from(brute);
+            // The bound is some near primitive's distance: at least the least one's.
+            let least = all
+                .iter()
+                .map(|q| q.annulus_distance_nm(a, inner, outer))
+                .fold(f64::INFINITY, f64::min);
+            match index.annulus_near_bound(a, inner, outer, c) {
+                None => assert!(!brute),
+                Some(d) => assert!(brute && d >= least && d < c, "{d} {least} {c}"),
+            }
         }
         // Both answers are exercised.
         assert!((100..450).contains(&near_segments), "{near_segments}");

@@ -22,10 +22,15 @@ impl Planner<'_> {
     /// True when the hardest-turn orbit through `p`, whose next chord has course
     /// `next_deg` and turns to `side` (+1 starboard, −1 port), keeps the safety distance.
     pub(super) fn orbit_safe(&self, p: Vec2, next_deg: f64, side: f64) -> bool {
+        self.orbit_near(p, next_deg, side).is_none()
+    }
+
+    /// `None` when the orbit of [`Planner::orbit_safe`] keeps the safety distance (or the
+    /// ship's turn is not limited), else a bound on its clearance
+    /// ([`crate::index::ObstacleIndex::annulus_near_bound`]).
+    fn orbit_near(&self, p: Vec2, next_deg: f64, side: f64) -> Option<f64> {
         let pl = self;
-        let Some(turn) = pl.max_turn_deg else {
-            return true;
-        };
+        let turn = pl.max_turn_deg?;
         let r = pl.orbit_radius_nm;
         let chord = course_to_unit(next_deg);
         // Centre on the turning side of the chord's perpendicular bisector.
@@ -35,7 +40,7 @@ impl Planner<'_> {
             p + chord * (pl.step_nm / 2.0) + normal * (r * (turn.to_radians() / 2.0).cos());
         let inner = r * (turn.to_radians() / 2.0).cos();
         let min = pl.safety_nm() + pl.slack_nm;
-        !pl.index.annulus_near(center, inner, r, min)
+        pl.index.annulus_near_bound(center, inner, r, min)
     }
 
     /// True when the state reached by a step on `course` keeps a safe orbit.
@@ -46,30 +51,56 @@ impl Planner<'_> {
     /// run of k steps leads, one step straight on, to a state with a run of k − 1. A state
     /// from which a straight run, checked, arrives at the goal is safe too: a ship that
     /// has arrived need not turn, so it may sail into a bay too narrow to turn in.
+    ///
+    /// The run's orbits all have the same shape, each one step further on: an orbit that
+    /// comes within `d` of an obstacle is followed by orbits within `d + k·step` of it, so
+    /// the next `(min − d) / step` on that side cannot be clear and are not asked (in a
+    /// channel too narrow to turn in, a run of 110 steps asks a dozen). The run's steps
+    /// are checked as one segment, up to the point whose orbit is asked next.
     pub(super) fn state_safe(&self, to: Vec2, course_deg: f64) -> bool {
         let Some(turn) = self.max_turn_deg else {
             return true;
         };
-        let orbit = |p: Vec2| {
-            self.orbit_safe(p, course_deg + turn, 1.0)
-                || self.orbit_safe(p, course_deg - turn, -1.0)
-        };
-        if orbit(to) || self.arrives_straight(to, course_deg) {
-            return true;
-        }
-        let step = course_to_unit(course_deg) * self.step_nm;
-        let mut p = to;
-        for _ in 0..self.straight_run {
-            let q = p + step;
-            if !self.segment_safe(p, q) {
+        let min = self.safety_nm() + self.slack_nm;
+        let step_nm = self.step_nm;
+        let u = course_to_unit(course_deg);
+        let at = |k: usize| to + u * (step_nm * k as f64);
+        // The first step of the run at which each side's orbit may be clear.
+        let mut next = [0usize; 2];
+        let mut checked = 0;
+        let mut first = true;
+        loop {
+            let k = next[0].min(next[1]);
+            if k > self.straight_run {
                 return false;
             }
-            if orbit(q) {
-                return true;
+            if k > checked {
+                if !self.segment_safe(at(checked), at(k)) {
+                    // Every orbit before `k` is known not to be clear, and the run stops
+                    // short of `k`.
+                    return false;
+                }
+                checked = k;
             }
-            p = q;
+            let p = at(k);
+            for (s, side) in [(0, 1.0), (1, -1.0)] {
+                if next[s] > k {
+                    continue;
+                }
+                let Some(d) = self.orbit_near(p, course_deg + side * turn, side) else {
+                    return true;
+                };
+                // Steps j with d + j·step < min (by a margin above rounding) are not clear.
+                let skip = ((min - d) / step_nm - 1e-9).floor().max(0.0) as usize + 1;
+                next[s] = k + skip;
+            }
+            if first {
+                first = false;
+                if self.arrives_straight(to, course_deg) {
+                    return true;
+                }
+            }
         }
-        false
     }
 
     /// True when holding `course_deg` from `from` puts a step's point within the goal's
