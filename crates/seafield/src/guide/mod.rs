@@ -675,7 +675,9 @@ impl<'a> Guide<'a> {
     /// found by a search that never looks at a node farther than `bound_nm` by way of it
     /// (a node `q` with `|start − q| + |q − goal| > bound_nm`). `None` when the coarsest
     /// graph has no path that short: that proves nothing (the path may be longer, or need a
-    /// finer graph), and the caller asks [`Guide::path`].
+    /// finer graph), and the caller asks [`Guide::path`]. A chart with a coarse outline
+    /// ([`GuideChart::coarse`]) is searched on it first, as [`Guide::path`] does: a path
+    /// from it is exactly safe but may be a little longer than the shortest.
     ///
     /// A search of a long open corridor otherwise looks down each node's wedge to the
     /// far end: 115 000 instructions per expansion on a 300 Nm route past 3 000 circles.
@@ -690,6 +692,19 @@ impl<'a> Guide<'a> {
         }
         if self.segment_clear(start, goal) {
             return Some(vec![start, goal]);
+        }
+        // As in `path_with_stats`, a chart with a coarse outline is searched on it first.
+        if let Some((shapes, tolerance)) = self.chart.inner.coarse_shapes() {
+            let lv = self
+                .coarse_level
+                .get_or_init(|| Level::build(self, shapes, 0, tolerance));
+            if let Some(points) = self.search(lv, start, goal, bound_nm, &mut GuideStats::default())
+            {
+                let points = self.smooth(points);
+                if crate::geometry::polyline_length_nm(&points) <= bound_nm {
+                    return Some(points);
+                }
+            }
         }
         let lv = self.levels[0].get_or_init(|| Level::build(self, self.shapes(), 0, 0.0));
         let points = self.search(lv, start, goal, bound_nm, &mut GuideStats::default())?;

@@ -320,6 +320,12 @@ impl<'a> Planner<'a> {
     /// of the points whose distances to the start and the goal add up to at most L. Only
     /// the obstacles that come near such an ellipse are given to the guide (a long route
     /// past thousands of obstacles needs a few of them): see [`Planner::corridor_path`].
+    /// A corridor with an obstacle of more than [`PlannerOptions::local_whole_edges`]
+    /// edges (a coast) is searched on its coarse outline first, as the stalls' guides are
+    /// ([`PlannerOptions::coarse_guide_tolerance`]): the path is still exactly safe, but
+    /// it may be a little longer than the shortest (about 1 % round a big island), so the
+    /// length ratio there is a little low. The exact search of a 10⁶-vertex coast took
+    /// 17 s of a 21 s `seafield plan`.
     pub fn fill_guide(&self, plan: &mut Plan) {
         if plan.guide.is_some() {
             return;
@@ -366,7 +372,7 @@ impl<'a> Planner<'a> {
         // wider one's.
         let narrow = self.corridor_obstacles(bounds[0])?;
         if narrow.len() < wide.len() {
-            let chart = GuideChart::from_index_subset(&self.index, narrow);
+            let chart = self.coarse(GuideChart::from_index_subset(&self.index, narrow));
             let guide = Guide::on(chart, self.safety_nm());
             if let Some(p) = guide.path_within_length(s, g, bounds[0]) {
                 return Some(p);
@@ -375,7 +381,7 @@ impl<'a> Planner<'a> {
         // The whole guide's narrow answer comes from the safety distance's level whenever
         // that has a path (see `Guides::path_within`); the bounded search builds that
         // level's graph, which the unbounded one after it reuses.
-        let guides = self.guides(GuideChart::from_index_subset(&self.index, wide));
+        let guides = self.guides(self.coarse(GuideChart::from_index_subset(&self.index, wide)));
         let k = usize::from(guides.levels.len() > 2);
         let (c, level) = &guides.levels[k];
         let at_safety = level.get_or_init(|| Guide::on(guides.chart.clone(), *c));
