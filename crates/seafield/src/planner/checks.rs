@@ -261,15 +261,23 @@ impl Steps<'_, '_> {
         let inc = (span / 72.0).clamp(0.05, 5.0);
         let mut best: Option<(f64, f64, Vec2)> = None;
         for sign in [1.0, -1.0] {
-            let mut d = inc;
-            while d <= span {
-                let off = want + sign * d;
-                if off < lo - 1e-9 || off > hi + 1e-9 {
-                    break;
+            let limit = if sign > 0.0 { hi } else { lo };
+            // The last offset refused on this side.
+            let mut prev = want;
+            // Bounded, whatever the courses (a NaN would never reach the limit).
+            for _ in 0..(span / inc).ceil() as usize + 2 {
+                let mut off = prev + sign * inc;
+                if (off - limit) * sign > 1e-9 {
+                    // The limit itself last: at a channel's corner the hardest turn may be
+                    // the only admissible one on this side (a safe orbit goes on).
+                    if (limit - prev) * sign <= 1e-9 {
+                        break;
+                    }
+                    off = limit;
                 }
                 let c = normalize_course_deg(self.course_deg + off);
                 if let Some(to) = self.admissible(c) {
-                    let (mut bad, mut good) = (want + sign * (d - inc), (off, c, to));
+                    let (mut bad, mut good) = (prev, (off, c, to));
                     for _ in 0..6 {
                         let mid = 0.5 * (bad + good.0);
                         let cm = normalize_course_deg(self.course_deg + mid);
@@ -284,7 +292,10 @@ impl Steps<'_, '_> {
                     }
                     break;
                 }
-                d += inc;
+                if off == limit {
+                    break;
+                }
+                prev = off;
             }
         }
         if let Some((_, c, to)) = best {
