@@ -53,7 +53,8 @@ fn check_seeds(category: Category, seeds: impl IntoIterator<Item = u64>) {
 /// a guide turning at a gap's neck, which the mid-line's entry (or exit) then doubled back
 /// to, a loop a turn-limited ship had no room for; gaps in a dense field with no room for
 /// an entry or an exit on one side, or on both; bays whose goal a very turn-limited ship
-/// could not line up for.
+/// could not line up for; gaps 2e-4 Nm wider than twice the safety distance, whose
+/// mid-line the calming of a turn at the entry left by 2e-3 Nm (the last three).
 #[test]
 fn scenarios_once_found_stuck_are_reached_safely() {
     check_seeds(
@@ -68,6 +69,9 @@ fn scenarios_once_found_stuck_are_reached_safely() {
             16186665224540095697,
             8793134244422449812,
             9227898385117312003,
+            377145241850936338,
+            2491091302646354534,
+            4436692133298902349,
         ],
     );
 }

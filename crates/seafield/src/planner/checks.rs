@@ -191,13 +191,39 @@ impl Steps<'_, '_> {
             // A turn the same way is as calm against the last one as `turn`.
             let t = (k * turn).clamp(-limit, limit);
             let c = normalize_course_deg(self.course_deg + t);
-            if let Some(b) = self.admissible(c) {
+            if let Some(b) = self.admissible(c).filter(|&b| self.keeps_passage(b)) {
                 if t.abs() <= crate::metrics::CHATTER_TURN_DEG || self.calm_step_after(b, c, t) {
                     return Some((c, b));
                 }
             }
         }
         found
+    }
+
+    /// Whether a step to `b` in place of the one along a narrow passage's path keeps the
+    /// ship within half the passage's margin of the path, or where the step back onto the
+    /// path is clear ([`Steps::on_passage`]); true outside passages.
+    fn keeps_passage(&self, b: Vec2) -> bool {
+        let (
+            Some(margin_nm),
+            Mode::Guide {
+                path,
+                cum,
+                progress_nm,
+                ..
+            },
+        ) = (self.on_passage, &self.mode)
+        else {
+            return true;
+        };
+        let window = self.planner.projection_window_nm();
+        let (s, off_nm) = project_on_path(path, cum, b, *progress_nm, window);
+        if off_nm <= 0.5 * margin_nm {
+            return true;
+        }
+        // Farther off, the step back onto the path must be clear.
+        let back = passage::chord_point(path, cum, b, s, self.planner.step_nm);
+        self.planner.segment_safe(b, back)
     }
 
     /// Whether, after a step to `at` on `course_deg` that turned by `turn`, the step that
@@ -222,7 +248,7 @@ impl Steps<'_, '_> {
         if eased == course {
             return found;
         }
-        match self.admissible(eased) {
+        match self.admissible(eased).filter(|&b| self.keeps_passage(b)) {
             Some(to) => Some((eased, to)),
             None => found,
         }

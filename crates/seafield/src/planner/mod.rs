@@ -702,6 +702,9 @@ struct Passage {
     /// The mid-line, which a turn-limited ship lands on exactly.
     entry: Vec2,
     exit: Vec2,
+    /// How far off the mid-line the ship may be at the neck, Nm (see
+    /// [`passage::through_gaps`]); infinite for a final approach, which has no neck.
+    margin_nm: f64,
 }
 
 impl Passage {
@@ -772,6 +775,12 @@ pub struct Steps<'p, 'a> {
     step_min_nm: f64,
     /// While following a guide: the course along it for one step.
     path_hint: Option<f64>,
+    /// In a narrow passage, on its path: the passage's margin ([`Passage::margin_nm`]).
+    /// A step that [`Steps::calmed`] or [`Steps::settled`] would put in place of the one
+    /// along the path must end within half of it of the path, or where the step back onto
+    /// the path is clear: a gap may be wider than twice the safety distance by 1e-7 of it,
+    /// and then only the mid-line goes through.
+    on_passage: Option<f64>,
     /// Where the ship stalled while following the global guide.
     global_stalls: Vec<Vec2>,
     /// The global guide has found a route from a point of this plan: one exists from
@@ -820,6 +829,7 @@ impl<'p, 'a> Steps<'p, 'a> {
             close: Vec::new(),
             step_min_nm: planner.safety_nm() + planner.slack_nm,
             path_hint: None,
+            on_passage: None,
             global_stalls: Vec::new(),
             route_proven: false,
             maneuvers: 0,
@@ -1100,7 +1110,8 @@ impl Planner<'_> {
             step_nm: self.step_nm,
             rejoin_window: self.options.rejoin_window,
         };
-        let (mut path, mut mid_lines) = passage::through_gaps(&path, &self.index, params);
+        let (mut path, mut mid_lines, mut margins) =
+            passage::through_gaps(&path, &self.index, params);
         // A goal with no room to turn round it (a bay) is sailed into along a straight
         // final approach, which a turn-limited ship lands on exactly like a mid-line.
         if path.last() == Some(&self.target) && self.goal_is_tight() {
@@ -1109,6 +1120,7 @@ impl Planner<'_> {
             {
                 path = p;
                 mid_lines.push(entry);
+                margins.push(f64::INFINITY);
             }
         }
         let cum = passage::arc_lengths(&path);
@@ -1117,11 +1129,13 @@ impl Planner<'_> {
         let last = cum.len() - 1;
         let exact = mid_lines
             .iter()
-            .map(|&i| Passage {
+            .zip(margins)
+            .map(|(&i, margin_nm)| Passage {
                 from_nm: cum[i.saturating_sub(1)],
                 to_nm: cum[(i + 2).min(last)],
                 entry: path[i],
                 exit: path[i + 1],
+                margin_nm,
             })
             .collect();
         Mode::Guide {

@@ -240,16 +240,19 @@ pub(super) struct PassageParams {
 
 /// `path` with each narrow passage it squeezes through replaced by the passage's
 /// mid-line, where the new legs keep the clearance; other parts are unchanged. Also the
-/// index of each mid-line's first point (the leg from it to the next is the mid-line).
+/// index of each mid-line's first point (the leg from it to the next is the mid-line),
+/// and each one's margin: how far the ship may stray from it at the neck and still keep
+/// `clear_nm` (half the gap's width less `clear_nm`), Nm.
 pub(super) fn through_gaps(
     path: &[Vec2],
     index: &ObstacleIndex<'_>,
     p: PassageParams,
-) -> (Vec<Vec2>, Vec<usize>) {
+) -> (Vec<Vec2>, Vec<usize>, Vec<f64>) {
     let Some(&first) = path.first() else {
-        return (Vec::new(), Vec::new());
+        return (Vec::new(), Vec::new(), Vec::new());
     };
     let mut mid_lines = Vec::new();
+    let mut margins = Vec::new();
     let mut passed: Vec<Vec2> = Vec::new();
     let (clear, roomy) = checks(index, p);
     // The chord a ship cuts across the corner at `v` (from `a`, on to `b`), from a step
@@ -352,6 +355,7 @@ pub(super) fn through_gaps(
                 out.extend(on_leg);
                 passed.push(g.mid);
                 mid_lines.push(out.len());
+                margins.push(g.width_nm / 2.0 - p.clear_nm);
                 out.extend([entry, exit]);
                 if path[j] != exit {
                     out.push(path[j]);
@@ -365,7 +369,7 @@ pub(super) fn through_gaps(
         }
         i = next;
     }
-    (out, mid_lines)
+    (out, mid_lines, margins)
 }
 
 /// For a goal (the last point of `path`) with no room to turn round it: `path` with its
@@ -801,7 +805,7 @@ mod tests {
             corners: false,
             rejoin_window: 48,
         };
-        let (out, mid_lines) = through_gaps(&path, &index, p);
+        let (out, mid_lines, _) = through_gaps(&path, &index, p);
         assert_eq!(out.len(), 4, "{out:?}");
         assert_eq!(mid_lines, [1]);
         assert_eq!(out[0], path[0]);
@@ -838,7 +842,7 @@ mod tests {
                 let (ui, uo) = (course_to_unit(a_in), course_to_unit(a_out));
                 // The neck is the guide's only corner, as a shortest path has it.
                 let path = [ui * -8.0, Vec2::ZERO, uo * 8.0];
-                let (out, mid_lines) = through_gaps(&path, &index, p);
+                let (out, mid_lines, _) = through_gaps(&path, &index, p);
                 assert_eq!(mid_lines.len(), 1, "{a_in} {a_out}: {out:?}");
                 let m = mid_lines[0];
                 assert!(
@@ -875,6 +879,6 @@ mod tests {
             corners: false,
             rejoin_window: 48,
         };
-        assert_eq!(through_gaps(&path, &index, p), (path.to_vec(), vec![]));
+        assert_eq!(through_gaps(&path, &index, p), (path.to_vec(), vec![], vec![]));
     }
 }

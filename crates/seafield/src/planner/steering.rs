@@ -152,6 +152,7 @@ impl Steps<'_, '_> {
     pub(super) fn desired_course(&mut self) -> f64 {
         let goal = self.planner.target;
         self.path_hint = None;
+        self.on_passage = None;
         if let Mode::Guide {
             path,
             cum,
@@ -174,6 +175,7 @@ impl Steps<'_, '_> {
             // In a passage the ship steps exactly along the path, once it is close to it
             // (a chord from farther off would be a sharp jog): until then it closes in.
             let close = off_nm <= 0.1 * self.planner.step_nm;
+            self.on_passage = passage.filter(|_| close).map(|p| p.margin_nm);
             let carrot = match passage {
                 Some(_) if close => chord,
                 Some(_) => point_at(path, cum, s + 2.0 * self.planner.step_nm),
