@@ -54,14 +54,18 @@ fn check_seeds(category: Category, seeds: impl IntoIterator<Item = u64>) {
 /// to, a loop a turn-limited ship had no room for; gaps in a dense field with no room for
 /// an entry or an exit on one side, or on both; bays whose goal a very turn-limited ship
 /// could not line up for; gaps 2e-4 Nm wider than twice the safety distance, whose
-/// mid-line the calming of a turn at the entry left by 2e-3 Nm (the last three).
+/// mid-line the calming of a turn at the entry left by 2e-3 Nm (the last three); a winding
+/// gap of a dense field that only a search stepping along the guide's path gets through.
 #[test]
 fn scenarios_once_found_stuck_are_reached_safely() {
     check_seeds(
         Category::BoundaryStart,
         [10163350771913263225, 10330347636466102191],
     );
-    check_seeds(Category::DenseField, [1204, 1397, 2175, 5518, 9322]);
+    check_seeds(
+        Category::DenseField,
+        [1204, 1397, 2175, 5518, 9322, 8308640240107695323],
+    );
     check_seeds(Category::Bay, [5124, 6659, 6708, 8334]);
     check_seeds(
         Category::OffsetGap,

@@ -58,6 +58,25 @@ pub(super) struct Target<'a> {
     pub goal_radius_nm: f64,
 }
 
+/// What the manoeuvres steer for: the goal, and the guide's path (with its arc lengths)
+/// one step ahead of the ship's projection on it.
+#[derive(Clone, Copy)]
+struct Aim<'a> {
+    goal: Vec2,
+    path: &'a [Vec2],
+    cum: &'a [f64],
+    step_nm: f64,
+}
+
+impl Aim<'_> {
+    /// The path's point one step from `p`, ahead of `p`'s projection on it
+    /// ([`super::passage::chord_point`]): a ship on the path that steps to it stays on it.
+    fn chord(&self, p: Vec2) -> Vec2 {
+        let s = project(self.path, self.cum, p).0;
+        super::passage::chord_point(self.path, self.cum, p, s, self.step_nm)
+    }
+}
+
 /// Arc length of the point of `path` nearest to `p`, and the distance to it.
 fn project(path: &[Vec2], cum: &[f64], p: Vec2) -> (f64, f64) {
     let mut best = (0.0, f64::INFINITY);
@@ -156,6 +175,12 @@ pub(super) fn search(
         node: 0,
     });
     let mut expansions = 0;
+    let aim = Aim {
+        goal,
+        path,
+        cum: &cum,
+        step_nm: l,
+    };
     let done = |p: Vec2, c: f64, accept: &mut dyn FnMut(Vec2, f64) -> bool| {
         p.distance(goal) <= target.goal_radius_nm
             || (wanted < total && project(path, &cum, p).0 >= wanted && accept(p, c))
@@ -166,14 +191,16 @@ pub(super) fn search(
             return None;
         }
         let from = nodes[node];
-        // Five fixed turns, and one that steers for the goal: the goal may only be
-        // reached along one line (into a bay), which fixed turns would rarely hit.
-        for action in 0..6 {
+        // Five fixed turns, one that steers for the goal (the goal may only be reached
+        // along one line, into a bay, which fixed turns would rarely hit) and one that
+        // steps along the guide's path (in a winding gap of a dense field the path may be
+        // the only way through, and fixed turns held for a few steps miss it).
+        for action in 0..ACTIONS {
             let (mut p, mut c, mut turn) = (from.position, from.course_deg, from.turn_deg);
             let mut ok = true;
             let mut finished = None;
             for k in 1..=hold {
-                turn = calm_turn(action, p, c, turn, params, goal);
+                turn = calm_turn(action, p, c, turn, params, &aim);
                 c = normalize_course_deg(c + turn);
                 let q = p + course_to_unit(c) * l;
                 if !step_ok(p, q) {
@@ -206,7 +233,7 @@ pub(super) fn search(
 
             if finished.is_some() {
                 nodes.push(n);
-                return Some(replay(&nodes, nodes.len() - 1, params, goal));
+                return Some(replay(&nodes, nodes.len() - 1, params, &aim));
             }
             if seen.insert(key(p, c)) {
                 nodes.push(n);
@@ -231,24 +258,41 @@ fn side_of(action: usize) -> i32 {
     }
 }
 
+/// How many manoeuvres [`turn_of`] knows.
+const ACTIONS: usize = 7;
+
 /// The turn of one step of manoeuvre `action` at (`p`, `c`): straight, half or hard to
-/// port or starboard, or (5) towards the goal within the limit `t`, degrees.
-fn turn_of(action: usize, p: Vec2, c: f64, t: f64, goal: Vec2) -> f64 {
+/// port or starboard, (5) towards the goal or (6) along the guide's path
+/// ([`Aim::chord`]), within the limit `t`, degrees.
+fn turn_of(action: usize, p: Vec2, c: f64, t: f64, aim: &Aim<'_>) -> f64 {
+    let towards = |q: Vec2| {
+        (q - p)
+            .normalized()
+            .map_or(0.0, |u| turn_deg(c, unit_to_course_deg(u)).clamp(-t, t))
+    };
     match action {
         0 => 0.0,
         1 => -0.5 * t,
         2 => 0.5 * t,
         3 => -t,
         4 => t,
-        _ => turn_deg(c, unit_to_course_deg(goal - p)).clamp(-t, t),
+        5 => towards(aim.goal),
+        _ => towards(aim.chord(p)),
     }
 }
 
 /// The turn of the next step of manoeuvre `action` at (`p`, `c`) after a step that turned
 /// by `last` degrees: [`turn_of`], or, when that would reverse `last` at once
 /// ([`super::checks::calm_pair`]), [`SearchParams::reversal_turn_deg`] only, the same way.
-fn calm_turn(action: usize, p: Vec2, c: f64, last: f64, params: &SearchParams, goal: Vec2) -> f64 {
-    let turn = turn_of(action, p, c, params.max_turn_deg, goal);
+fn calm_turn(
+    action: usize,
+    p: Vec2,
+    c: f64,
+    last: f64,
+    params: &SearchParams,
+    aim: &Aim<'_>,
+) -> f64 {
+    let turn = turn_of(action, p, c, params.max_turn_deg, aim);
     if super::checks::calm_pair(last, turn, params.reversal_turn_deg) {
         turn
     } else {
@@ -258,7 +302,7 @@ fn calm_turn(action: usize, p: Vec2, c: f64, last: f64, params: &SearchParams, g
 
 /// The steps from the start to node `last`, replayed with the same arithmetic as the
 /// search so that every point is the one that was checked.
-fn replay(nodes: &[Node], last: usize, params: &SearchParams, goal: Vec2) -> Vec<(f64, Vec2)> {
+fn replay(nodes: &[Node], last: usize, params: &SearchParams, aim: &Aim<'_>) -> Vec<(f64, Vec2)> {
     let mut chain = Vec::new();
     let mut i = last;
     while nodes[i].parent != usize::MAX {
@@ -271,7 +315,7 @@ fn replay(nodes: &[Node], last: usize, params: &SearchParams, goal: Vec2) -> Vec
     for i in chain {
         let n = nodes[i];
         for _ in 0..n.held {
-            turn = calm_turn(n.action, p, c, turn, params, goal);
+            turn = calm_turn(n.action, p, c, turn, params, aim);
             c = normalize_course_deg(c + turn);
             p += course_to_unit(c) * params.step_nm;
             out.push((c, p));
