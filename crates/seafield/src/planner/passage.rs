@@ -879,6 +879,9 @@ mod tests {
             corners: false,
             rejoin_window: 48,
         };
-        assert_eq!(through_gaps(&path, &index, p), (path.to_vec(), vec![], vec![]));
+        assert_eq!(
+            through_gaps(&path, &index, p),
+            (path.to_vec(), vec![], vec![])
+        );
     }
 }
