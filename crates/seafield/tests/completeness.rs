@@ -55,7 +55,9 @@ fn check_seeds(category: Category, seeds: impl IntoIterator<Item = u64>) {
 /// an entry or an exit on one side, or on both; bays whose goal a very turn-limited ship
 /// could not line up for; gaps 2e-4 Nm wider than twice the safety distance, whose
 /// mid-line the calming of a turn at the entry left by 2e-3 Nm (the last three); a winding
-/// gap of a dense field that only a search stepping along the guide's path gets through.
+/// gap of a dense field that only a search stepping along the guide's path gets through;
+/// one whose guide hugged two obstacles 1e-3 Nm over the safety distance round a corner
+/// that a step's chord cuts by more (the guide now keeps half a step more first).
 #[test]
 fn scenarios_once_found_stuck_are_reached_safely() {
     check_seeds(
@@ -64,7 +66,15 @@ fn scenarios_once_found_stuck_are_reached_safely() {
     );
     check_seeds(
         Category::DenseField,
-        [1204, 1397, 2175, 5518, 9322, 8308640240107695323],
+        [
+            1204,
+            1397,
+            2175,
+            5518,
+            9322,
+            8308640240107695323,
+            4537825798560678645,
+        ],
     );
     check_seeds(Category::Bay, [5124, 6659, 6708, 8334]);
     check_seeds(

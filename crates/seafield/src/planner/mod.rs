@@ -269,7 +269,11 @@ impl<'a> Planner<'a> {
     /// The guides over `obstacles`, from the widest clearance to the narrowest, each built
     /// only when the one before it finds no path:
     /// 1. for a ship with a turn-rate limit, one turning radius more than the safety
-    ///    distance, so that it has room to follow the bends;
+    ///    distance, so that it has room to follow the bends; for one without, half a step
+    ///    more: a step of the ship's length between two points of such a path keeps the
+    ///    safety distance (each of its points is within half a step of an end), so its
+    ///    corners can be cut by a chord (in a dense field a path hugging two obstacles at
+    ///    1e-3 Nm over the safety distance, with a 10° corner, could not be followed);
     /// 2. the safety distance itself;
     /// 3. a hair less ([`PlannerOptions::guide_slack`]), so that a point of a route at
     ///    exactly the safety distance is never inside the guide's inflated shapes. Its
@@ -281,6 +285,8 @@ impl<'a> Planner<'a> {
         let mut clearances = Vec::with_capacity(3);
         if self.orbit_radius_nm > 0.0 {
             clearances.push(s + self.orbit_radius_nm);
+        } else {
+            clearances.push(s + 0.5 * self.step_nm);
         }
         clearances.push(s);
         clearances.push((s * (1.0 - self.options.guide_slack)).max(0.0));
