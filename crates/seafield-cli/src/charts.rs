@@ -38,6 +38,21 @@ pub(crate) fn summary(charts: &ChartSet) -> String {
     s
 }
 
+/// For a goal proven unreachable in a scenario with charts: the region they were loaded in
+/// is fenced, and the fence may be what closes the barrier (land that runs beyond the
+/// region, cut there), so a wider region may open a way. `None` without charts or for
+/// another outcome.
+pub(crate) fn unreachable_hint(charts: &ChartSet, plan: &Plan) -> Option<String> {
+    let fenced = charts.fence_first.is_some() && !charts.loaded.is_empty();
+    (fenced && matches!(plan.outcome, seafield::Outcome::Unreachable { .. })).then(|| {
+        format!(
+            " (the charts were loaded within {} Nm of the start and goal and fenced in there: \
+             if land runs beyond that, a larger --chart-margin or chart_margin may open a way)",
+            charts.options.margin_nm
+        )
+    })
+}
+
 /// The stderr line for a route that leaves the region the charts were loaded in, less the
 /// safety distance: beyond it, land was not loaded, so the route is not known to be safe.
 pub(crate) fn outside_line(

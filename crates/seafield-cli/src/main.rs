@@ -550,8 +550,9 @@ fn plan_command(args: &PlanArgs) -> Result<u8> {
     let also = breach
         .map(|b| format!("; also {}", b.trim_start_matches(&format!("{file}: "))))
         .unwrap_or_default();
+    let hint = charts::unreachable_hint(&chart_set, &plan).unwrap_or_default();
     say(&format!(
-        "{file}: not reached ({}): {reason}{also}",
+        "{file}: not reached ({}): {reason}{hint}{also}",
         plan.outcome.status()
     ));
     Ok(EXIT_NOT_REACHED)

@@ -652,6 +652,38 @@ fn island_to_the_east() -> String {
 }
 
 #[test]
+fn a_goal_cut_off_by_the_charts_fence_says_a_wider_margin_may_help() {
+    // Land from 4.5° to 5.5° E (about 30 Nm) across the route at 60.05° N: within 2 Nm of
+    // start and goal the region's fence closes it on both sides, so no way round is left.
+    let d = dir_with(&[
+        ("s.toml", &scenario("charts = [\"c.geojson\"]", "")),
+        (
+            "c.geojson",
+            &collection(&[island(4.5, 60.05, 5.5, 60.052, true)]),
+        ),
+    ]);
+    let r = plan(&d.path, &["--chart-margin", "2"]);
+    assert_eq!(r.code, 1, "{}{}", r.stdout, r.stderr);
+    let line = assert_one_line(&r);
+    assert!(line.contains("not reached (unreachable)"), "{line}");
+    assert!(line.contains("--chart-margin"), "{line}");
+    // With the whole of the land in the region the ship goes round its end.
+    let r = plan(&d.path, &["--chart-margin", "25"]);
+    assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
+    // An enclosed goal without charts: the proof alone, no word of margins.
+    let enclosed =
+        Path::new(env!("CARGO_MANIFEST_DIR")).join("../../examples/traps/enclosed-goal.toml");
+    let r = run_in(
+        &d.path,
+        &["plan", enclosed.to_str().unwrap(), "-o", "e.json"],
+    );
+    assert_eq!(r.code, 1, "{}{}", r.stdout, r.stderr);
+    let line = assert_one_line(&r);
+    assert!(line.contains("not reached (unreachable)"), "{line}");
+    assert!(!line.contains("margin"), "{line}");
+}
+
+#[test]
 fn chart_margin_on_the_command_line_overrides_the_scenarios() {
     // The scenario's own chart, loaded within its chart_margin of 12 Nm: the island is in.
     let d = dir_with(&[
