@@ -83,14 +83,20 @@ pub(super) fn u_shape(rng: &mut Rng) -> Vec<Obstacle> {
     }
 }
 
-pub(super) fn u_trap(rng: &mut Rng) -> Option<Layout> {
-    let local = u_shape(rng);
+/// A trap in its own frame (`local`, opening towards −x) placed across the track, turned
+/// by up to 40° and shifted by up to 0.5 Nm, with up to four circles scattered about.
+fn across_track(rng: &mut Rng, local: &[Obstacle]) -> Option<Layout> {
     let phi = rng.range(-40.0, 40.0).to_radians();
     let offset = rng.range(-0.5, 0.5);
-    let mut layout = between(rng, &local, phi, offset)?;
+    let mut layout = between(rng, local, phi, offset)?;
     let n = rng.int(0, 4);
     scatter(rng, &mut layout, n, 0.0);
     Some(layout)
+}
+
+pub(super) fn u_trap(rng: &mut Rng) -> Option<Layout> {
+    let local = u_shape(rng);
+    across_track(rng, &local)
 }
 
 /// The V in its own frame: inner apex at the origin pointing along +x, arms `arm` long
@@ -123,12 +129,7 @@ pub(super) fn v_trap(rng: &mut Rng) -> Option<Layout> {
     let polygon = rng.chance(0.5);
     let r = rng.range(0.25, 0.6);
     let local = v_shape(apex, arm, t, polygon, r);
-    let phi = rng.range(-40.0, 40.0).to_radians();
-    let offset = rng.range(-0.5, 0.5);
-    let mut layout = between(rng, &local, phi, offset)?;
-    let n = rng.int(0, 4);
-    scatter(rng, &mut layout, n, 0.0);
-    Some(layout)
+    across_track(rng, &local)
 }
 
 /// An island beside a channel: its channel-facing edge (three points, increasing x), and a
