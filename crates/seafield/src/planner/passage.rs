@@ -278,14 +278,15 @@ pub(super) fn through_gaps(
         // straight tail to the goal, across a coast beyond the guide's reach. The pairs of
         // edges at its crossings cost most of a plan round a large island (7 of 9.5 s at
         // 10⁶ vertices), for nothing.
-        let tail = index.segment_near(a, b, 1e-6 * p.clear_nm);
-        let gap = (!tail)
-            .then(|| gap_on(a, b, index, p.clear_nm + p.band_nm, wide))
-            .flatten()
-            .filter(|g| {
-                (2.0 * p.clear_nm..wide).contains(&g.width_nm)
-                    && passed.iter().all(|m: &Vec2| m.distance(g.mid) > p.step_nm)
-            });
+        let gap = if index.segment_near(a, b, 1e-6 * p.clear_nm) {
+            None
+        } else {
+            gap_on(a, b, index, p.clear_nm + p.band_nm, wide)
+        };
+        let gap = gap.filter(|g| {
+            (2.0 * p.clear_nm..wide).contains(&g.width_nm)
+                && passed.iter().all(|m: &Vec2| m.distance(g.mid) > p.step_nm)
+        });
         let mut next = i + 1;
         if let Some(g) = gap {
             // Never back into the passage before: from its exit on.
