@@ -57,7 +57,9 @@ fn check_seeds(category: Category, seeds: impl IntoIterator<Item = u64>) {
 /// mid-line the calming of a turn at the entry left by 2e-3 Nm (the last three); a winding
 /// gap of a dense field that only a search stepping along the guide's path gets through;
 /// one whose guide hugged two obstacles 1e-3 Nm over the safety distance round a corner
-/// that a step's chord cuts by more (the guide now keeps half a step more first).
+/// that a step's chord cuts by more (the guide now keeps half a step more first); a bay
+/// whose final approach had room at 6.35 band widths from the goal where the doubling of
+/// its length tried 4 (no room) and 8 (behind the ship).
 #[test]
 fn scenarios_once_found_stuck_are_reached_safely() {
     check_seeds(
@@ -76,7 +78,7 @@ fn scenarios_once_found_stuck_are_reached_safely() {
             4537825798560678645,
         ],
     );
-    check_seeds(Category::Bay, [5124, 6659, 6708, 8334]);
+    check_seeds(Category::Bay, [5124, 6659, 6708, 8334, 7435395080037568599]);
     check_seeds(
         Category::OffsetGap,
         [

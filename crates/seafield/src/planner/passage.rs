@@ -407,7 +407,7 @@ pub(super) fn final_approach(
         for k in 0..=30 {
             let off = if k % 2 == 0 { k / 2 } else { -(k / 2 + 1) };
             let u = course_to_unit(normalize_course_deg(base + 2.0 * off as f64));
-            for size in [1.0, 2.0, 4.0, 8.0, 16.0, 32.0] {
+            for size in APPROACH_SIZES {
                 let entry = goal - u * (size * unit);
                 if !(roomy(entry) && clear(entry, goal)) {
                     continue;
@@ -427,6 +427,14 @@ pub(super) fn final_approach(
     }
     None
 }
+
+/// The final approach's lengths tried, in units of a step or a band
+/// ([`final_approach`]): nearest first, each about 1.26× the last, so that the shortest
+/// one with room at its entry is found within a quarter (doubling missed an entry just
+/// outside a bay's mouth, and the next was behind the ship).
+const APPROACH_SIZES: [f64; 16] = [
+    1.0, 1.26, 1.59, 2.0, 2.52, 3.17, 4.0, 5.04, 6.35, 8.0, 10.1, 12.7, 16.0, 20.2, 25.4, 32.0,
+];
 
 /// The arc length of each of `path`'s points from its first, Nm.
 pub(super) fn arc_lengths(path: &[Vec2]) -> Vec<f64> {
