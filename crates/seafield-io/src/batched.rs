@@ -123,11 +123,29 @@ fn headers(text: &str) -> Option<Vec<Header>> {
             _ => {
                 line_start = false;
                 i += 1;
+                // Up to the next byte that can change the scan's state: most of a
+                // coast's text is numbers, commas and spaces.
+                while i < b.len() && !STATE_BYTES[usize::from(b[i])] {
+                    i += 1;
+                }
             }
         }
     }
     (depth == 0).then_some(out)
 }
+
+/// The bytes that [`headers`] acts on once a line has started: newlines, comments,
+/// strings, brackets and braces.
+const STATE_BYTES: [bool; 256] = {
+    let mut t = [false; 256];
+    let special = *b"\n#\"'[]{}";
+    let mut k = 0;
+    while k < special.len() {
+        t[special[k] as usize] = true;
+        k += 1;
+    }
+    t
+};
 
 /// The index of the newline ending the line at `i` (or the end of the text).
 fn line_end(b: &[u8], i: usize) -> usize {

@@ -76,8 +76,24 @@ pub(crate) struct RawFrame {
 /// A position as written: `[x, y]` (Nm in the local plane) or `{ lat, lon }` (degrees).
 #[derive(Debug, PartialEq)]
 pub(crate) enum RawPoint {
+    /// `[x, y]`: the valid count, held without an allocation (a coast has 10⁶ of them).
+    Pair(f64, f64),
+    /// Any other count of numbers, to be refused with the count.
     Xy(Vec<f64>),
-    Geo { lat: Option<f64>, lon: Option<f64> },
+    Geo {
+        lat: Option<f64>,
+        lon: Option<f64>,
+    },
+}
+
+impl RawPoint {
+    /// The point of the numbers of `[..]`: a [`RawPoint::Pair`] when there are two.
+    pub(crate) fn of_numbers(v: Vec<f64>) -> RawPoint {
+        match *v {
+            [x, y] => RawPoint::Pair(x, y),
+            _ => RawPoint::Xy(v),
+        }
+    }
 }
 
 impl<'de> Deserialize<'de> for RawPoint {
@@ -89,11 +105,11 @@ impl<'de> Deserialize<'de> for RawPoint {
                 f.write_str("[x, y] or { lat, lon }")
             }
             fn visit_seq<A: SeqAccess<'de>>(self, mut seq: A) -> Result<RawPoint, A::Error> {
-                let mut v = Vec::with_capacity(seq.size_hint().unwrap_or(2).min(8));
+                let mut v = Vec::new();
                 while let Some(x) = seq.next_element::<f64>()? {
                     v.push(x);
                 }
-                Ok(RawPoint::Xy(v))
+                Ok(RawPoint::of_numbers(v))
             }
             fn visit_map<A: MapAccess<'de>>(self, mut map: A) -> Result<RawPoint, A::Error> {
                 let (mut lat, mut lon) = (None, None);
@@ -685,6 +701,7 @@ impl Positions {
     /// The local position of `raw`, the value at `path`.
     fn read(&self, raw: &RawPoint, path: impl Fn() -> String) -> Result<Vec2, Kind> {
         let p = match raw {
+            &RawPoint::Pair(x, y) => Vec2::new(x, y),
             RawPoint::Xy(v) => point(v, &path)?,
             RawPoint::Geo { lat, lon } => {
                 let Some(frame) = self.frame else {
@@ -734,6 +751,7 @@ impl Positions {
 
     fn show_raw(&self, raw: &RawPoint) -> String {
         match raw {
+            &RawPoint::Pair(x, y) => format!("[{}, {}]", fmt_num(x), fmt_num(y)),
             RawPoint::Xy(v) => {
                 let v: Vec<String> = v.iter().map(|&x| fmt_num(x)).collect();
                 format!("[{}]", v.join(", "))
@@ -752,7 +770,7 @@ fn build_frame(raw: Option<RawFrame>, format: Format) -> Result<Option<Frame>, K
             let lon = required(lon, || "frame.origin.lon".into())?;
             Frame::new(lat, lon).map(Some).map_err(Kind::Invalid)
         }
-        xy @ RawPoint::Xy(_) => Err(Kind::Invalid(ValidationError {
+        xy @ (RawPoint::Pair(..) | RawPoint::Xy(_)) => Err(Kind::Invalid(ValidationError {
             field: "frame.origin".into(),
             value: Positions {
                 frame: None,

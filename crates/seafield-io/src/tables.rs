@@ -143,7 +143,8 @@ impl<'a> Cursor<'a> {
             }
             float = true;
         }
-        if matches!(self.peek(), Some(b'e' | b'E')) {
+        let exponent = matches!(self.peek(), Some(b'e' | b'E'));
+        if exponent {
             self.i += 1;
             if matches!(self.peek(), Some(b'+' | b'-')) {
                 self.i += 1;
@@ -153,7 +154,7 @@ impl<'a> Cursor<'a> {
             }
             float = true;
         }
-        if float && self.exponent_free(from) {
+        if float && !exponent {
             // Clinger's fast path, as `str::parse` takes it too: at most 15 digits are an
             // exact integer m, 10^frac is exact, and one division rounds m / 10^frac
             // correctly, which is the correctly rounded value of the literal.
@@ -176,11 +177,6 @@ impl<'a> Cursor<'a> {
         } else {
             None
         }
-    }
-
-    /// True when the number from `from` to here has no exponent.
-    fn exponent_free(&self, from: usize) -> bool {
-        !self.b[from..self.i].iter().any(|&c| c == b'e' || c == b'E')
     }
 
     /// A basic string without escapes or control characters.
@@ -234,7 +230,36 @@ impl<'a> Cursor<'a> {
 
     /// A position as `[x, y]` (any count of numbers, as the typed parse reads it).
     fn point(&mut self) -> Option<RawPoint> {
-        self.array(Cursor::number).map(RawPoint::Xy)
+        // `[x, y]` read straight into a pair; anything else through the general array.
+        let from = self.i;
+        if let Some(pair) = self.pair() {
+            return Some(pair);
+        }
+        self.i = from;
+        self.array(Cursor::number).map(RawPoint::of_numbers)
+    }
+
+    /// `[x, y]` exactly, or `None` (the cursor then anywhere within it).
+    fn pair(&mut self) -> Option<RawPoint> {
+        if self.peek() != Some(b'[') {
+            return None;
+        }
+        self.i += 1;
+        self.blank();
+        let x = self.number()?;
+        self.blank();
+        if self.peek() != Some(b',') {
+            return None;
+        }
+        self.i += 1;
+        self.blank();
+        let y = self.number()?;
+        self.blank();
+        if self.peek() != Some(b']') {
+            return None;
+        }
+        self.i += 1;
+        Some(RawPoint::Pair(x, y))
     }
 }
 
