@@ -173,28 +173,32 @@ impl Steps<'_, '_> {
                 || self.escapes.len() >= pl.options.local_escapes;
             let local = (!global).then(|| pl.local_guide(stall));
             let guide = local.as_ref().unwrap_or_else(|| pl.escape_guide());
-            let (found, wide) = guide.path_within(stall, goal, prefer);
-            self.last_wide = wide;
-            match found {
-                GuidePath::Path(p) => path = Some(p),
-                GuidePath::Unreachable { reason } => {
-                    self.outcome = Some(Outcome::Unreachable { reason });
-                    return false;
-                }
-            }
-            self.route_proven |= local.is_none();
             within = local.is_some().then_some((stall, r / 2.0));
+            // Withdraw only where the guide can take the ship on from. A path from there
+            // answers for the stall too (the route joins the two, clear all the way), so
+            // the stall's own search is needed only when there is none.
             if self.escapes.len() < pl.options.max_escapes && cfg.escape == EscapeStrategy::Guide {
-                // Withdraw only where the guide can take the ship on from.
                 if let Some(k) = self.withdrawal_point(within) {
-                    if let GuidePath::Path(p) =
-                        guide.path_within(self.pending[k].position, goal, prefer).0
-                    {
+                    let (found, wide) = guide.path_within(self.pending[k].position, goal, prefer);
+                    if let GuidePath::Path(p) = found {
+                        self.last_wide = wide;
                         self.withdraw_to(k);
                         path = Some(p);
                     }
                 }
             }
+            if path.is_none() {
+                let (found, wide) = guide.path_within(stall, goal, prefer);
+                self.last_wide = wide;
+                match found {
+                    GuidePath::Path(p) => path = Some(p),
+                    GuidePath::Unreachable { reason } => {
+                        self.outcome = Some(Outcome::Unreachable { reason });
+                        return false;
+                    }
+                }
+            }
+            self.route_proven |= local.is_none();
         }
         if self.escapes.len() >= pl.options.max_escapes || cfg.escape == EscapeStrategy::None {
             let reason = if cfg.escape == EscapeStrategy::None {
