@@ -92,3 +92,22 @@ fn a_turn_limited_ship_on_a_guide_makes_the_turns_of_a_bend_in_full() {
     let (chatter, _, _) = turning_of(Category::BendChannel, 2_007_193_962_141_557_834);
     assert_eq!(chatter, 0);
 }
+
+#[test]
+fn a_turn_limited_ship_takes_a_bays_final_approach_from_within_landing_range() {
+    // Four bays of seed 1 (turn limits 11.7 to 22.4°/min) that the field brought to the
+    // mouth at an angle: the admissible courses there (straight on to the goal, there is
+    // no room to turn) narrowed to one edge and then the other, one chattering step each,
+    // and 69 to 443° of turning. Now within landing range of the final approach's entry
+    // the ship lands on it: none, and 11 to 31°.
+    for (seed, most) in [
+        (14_566_615_765_970_480_614, 20.0),
+        (7_070_276_404_848_540_517, 25.0),
+        (16_884_728_041_266_831_877, 15.0),
+        (16_960_259_921_314_502_407, 35.0),
+    ] {
+        let (chatter, turning, _) = turning_of(Category::Bay, seed);
+        assert_eq!(chatter, 0, "seed {seed}");
+        assert!(turning <= most, "seed {seed}: {turning}°");
+    }
+}

@@ -798,6 +798,10 @@ pub struct Steps<'p, 'a> {
     committed_step: usize,
     /// Whether the last guide path came from the wide level.
     last_wide: bool,
+    /// For a turn-limited ship whose goal has no room to turn round it: the entry of the
+    /// goal's final approach on the global guide, until the ship, steered by the field,
+    /// comes within landing range of it ([`Steps::take_the_approach`]).
+    approach: Option<Vec2>,
     /// The vessels (indices) that a step from the ship's position could come too near.
     close_vessels: Vec<usize>,
     /// Every vessel's encounter.
@@ -841,6 +845,7 @@ impl<'p, 'a> Steps<'p, 'a> {
             maneuvers: 0,
             committed_step: 0,
             last_wide: false,
+            approach: None,
             close_vessels: Vec::new(),
             traffic: traffic::Traffic::new(s.vessels.len()),
             breaches: Vec::new(),
@@ -869,6 +874,15 @@ impl<'p, 'a> Steps<'p, 'a> {
             // safety distance only).
             if let GuidePath::Path(path) = planner.guide().path(s.ship.position, planner.target) {
                 steps.mode = planner.guide_mode(path, None);
+            }
+        } else if planner.goal_is_tight() && steps.reference() {
+            if let GuidePath::Path(path) = planner.guide().path(s.ship.position, planner.target) {
+                if let Mode::Guide { exact, .. } = planner.guide_mode(path, None) {
+                    steps.approach = exact
+                        .last()
+                        .filter(|p| p.margin_nm.is_infinite())
+                        .map(|p| p.entry);
+                }
             }
         }
         steps
@@ -1019,6 +1033,7 @@ impl<'p, 'a> Steps<'p, 'a> {
             }
             return;
         }
+        self.take_the_approach();
         if self.start_landing() {
             return;
         }
@@ -1070,6 +1085,28 @@ impl<'p, 'a> Steps<'p, 'a> {
         } else if self.stalled() {
             // On failure the outcome is set and the stream ends.
             self.escape();
+        }
+    }
+
+    /// A turn-limited ship steered by the field towards a goal with no room to turn round
+    /// it follows the global guide, and lands on the goal's final approach, from within
+    /// landing range of the approach's entry (four turning radii and steps, as
+    /// [`passage::landing_plan`] lands from): the field alone brings it to the mouth of
+    /// the bay at whatever angle, and one it cannot turn from in the room there. Farther
+    /// out the field steers (following the guide all the way cost a channel's bends).
+    fn take_the_approach(&mut self) {
+        let pl = self.planner;
+        let Some(entry) = self.approach else {
+            return;
+        };
+        if !matches!(self.mode, Mode::Field)
+            || self.position.distance(entry) > 4.0 * (pl.orbit_radius_nm + pl.step_nm)
+        {
+            return;
+        }
+        self.approach = None;
+        if let GuidePath::Path(path) = pl.guide().path(self.position, pl.target) {
+            self.mode = pl.guide_mode(path, None);
         }
     }
 
