@@ -19,7 +19,7 @@ use seafield::{Obstacle, Plan, Scenario, TrajectoryPoint};
 use serde::Serialize;
 
 use crate::generate::{CATEGORIES_HELP, category, category_position, generated};
-use crate::{identity, say, shown};
+use crate::{same_file, say, shown};
 
 mod traffic;
 
@@ -668,6 +668,14 @@ fn encounter_cases(n: u64, seed: u64, category: Option<EncounterCategory>) -> Ve
         .collect()
 }
 
+/// Whether `path` holds a report of `seafield bench --json` (its `source` and `rows`).
+fn is_bench_json(path: &Path) -> bool {
+    fs::read(path)
+        .ok()
+        .and_then(|b| serde_json::from_slice::<serde_json::Value>(&b).ok())
+        .is_some_and(|v| v.get("source").is_some() && v.get("rows").is_some_and(|r| r.is_array()))
+}
+
 /// Every scenario file under `path` (or `path` itself), sorted, read and validated; the
 /// first file that fails ends the bench.
 fn file_cases(path: &Path, skip: Option<&Path>, only: Option<&str>) -> Result<Vec<Case>> {
@@ -677,13 +685,25 @@ fn file_cases(path: &Path, skip: Option<&Path>, only: Option<&str>) -> Result<Ve
     if meta.is_dir() {
         walk(path, &mut files)?;
         if let Some(skip) = skip {
-            let skip = identity(skip);
-            files.retain(|f| identity(f) != skip);
+            // The --json file may be an earlier run's inside the folder: it is left out.
+            // A scenario under its name would be lost: refused.
+            if let Some(f) = files.iter().find(|f| same_file(f, skip)) {
+                if !is_bench_json(f) {
+                    bail!(
+                        "{}: --json would overwrite a scenario file (it is not a bench report)",
+                        shown(skip)
+                    );
+                }
+            }
+            files.retain(|f| !same_file(f, skip));
         }
         if files.is_empty() {
             bail!("{}: no scenario files (.toml, .json) in it", shown(path));
         }
     } else {
+        if skip.is_some_and(|s| same_file(path, s)) {
+            bail!("{}: --json would overwrite the scenario file", shown(path));
+        }
         files.push(path.to_owned());
     }
     files.sort_by_cached_key(|f| sort_key(f));

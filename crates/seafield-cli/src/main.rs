@@ -409,16 +409,25 @@ fn identity(p: &Path) -> PathBuf {
     }
 }
 
-/// Checks before planning that no output overwrites the scenario or another output, and
-/// that each can be written.
-fn check_outputs(scenario: &Path, outputs: &[(&str, &Path)]) -> Result<()> {
-    let input = identity(scenario);
+/// Whether two paths name the same file: the same device and inode when both exist (a
+/// hard link is the same file under another name), else the same path once resolved.
+pub(crate) fn same_file(a: &Path, b: &Path) -> bool {
+    #[cfg(unix)]
+    if let (Ok(x), Ok(y)) = (std::fs::metadata(a), std::fs::metadata(b)) {
+        use std::os::unix::fs::MetadataExt;
+        return x.dev() == y.dev() && x.ino() == y.ino();
+    }
+    identity(a) == identity(b)
+}
+
+/// Checks before planning that no output overwrites an input (the scenario, its charts,
+/// the AIS file) or another output, and that each can be written.
+fn check_outputs(inputs: &[(&str, &Path)], outputs: &[(&str, &Path)]) -> Result<()> {
     for (i, (what, p)) in outputs.iter().enumerate() {
-        let id = identity(p);
-        if id == input {
-            bail!("{}: the {what} would overwrite the scenario file", shown(p));
+        if let Some((input, _)) = inputs.iter().find(|(_, q)| same_file(p, q)) {
+            bail!("{}: the {what} would overwrite the {input}", shown(p));
         }
-        if let Some((other, _)) = outputs[..i].iter().find(|(_, q)| identity(q) == id) {
+        if let Some((other, _)) = outputs[..i].iter().find(|(_, q)| same_file(p, q)) {
             bail!("{}: given both as the {other} and the {what}", shown(p));
         }
         check_writable(p)?;
@@ -465,13 +474,17 @@ fn plan_command(args: &PlanArgs) -> Result<u8> {
     if let Some(e) = &exports {
         outputs.extend(e.outputs());
     }
-    check_outputs(&args.scenario, &outputs)?;
-    if let Some(p) = &args.ais {
-        check_not_overwritten(p, "AIS file", &outputs)?;
-    }
-    for p in &args.charts {
-        check_not_overwritten(p, "chart", &outputs)?;
-    }
+    let scenario_charts: Vec<PathBuf> = read
+        .charts
+        .loaded
+        .iter()
+        .map(|c| PathBuf::from(&c.file))
+        .collect();
+    let mut inputs: Vec<(&str, &Path)> = vec![("scenario file", &args.scenario)];
+    inputs.extend(scenario_charts.iter().map(|p| ("chart", p.as_path())));
+    inputs.extend(args.charts.iter().map(|p| ("chart", p.as_path())));
+    inputs.extend(args.ais.iter().map(|p| ("AIS file", p.as_path())));
+    check_outputs(&inputs, &outputs)?;
     let read = charts::add_charts(read, &args.charts)?;
     // AIS targets join the file's vessels before anything is planned (see ais.rs), once
     // the outputs are known to be writable.
@@ -561,13 +574,6 @@ fn plan_command(args: &PlanArgs) -> Result<u8> {
 // ---- Vessels and AIS: the summary's encounters line, the breach line, the AIS input ----
 
 /// Refuses an output that would overwrite an input other than the scenario.
-fn check_not_overwritten(input: &Path, what: &str, outputs: &[(&str, &Path)]) -> Result<()> {
-    let id = identity(input);
-    if let Some((out, p)) = outputs.iter().find(|(_, p)| identity(p) == id) {
-        bail!("{}: the {out} would overwrite the {what}", shown(p));
-    }
-    Ok(())
-}
 
 /// The summary's lines about other ships: the encounters, one word group per vessel
 /// (`encounters: #0 head-on give-way complied (DCPA 1.21 Nm), ...`), and what the AIS

@@ -300,6 +300,27 @@ fn bench_of_a_generated_folder_checks_every_scenario() {
     // The output file is not read as a scenario on the next run.
     let r = run_in(dir.path(), &["bench", ".", "--json", "out.json"]);
     check_bench(&r, &read_json(&dir.path().join("out.json")), 10);
+    // But a scenario is never taken for one and overwritten: in the folder, or alone.
+    let victim = dir.path().join("tmp/channel-3.toml");
+    let before = std::fs::read(&victim).unwrap();
+    for args in [
+        &["bench", "tmp", "--json", "tmp/channel-3.toml"][..],
+        &[
+            "bench",
+            "tmp/channel-3.toml",
+            "--json",
+            "./tmp/channel-3.toml",
+        ],
+    ] {
+        let r = run_in(dir.path(), args);
+        assert_eq!(r.code, 2, "{args:?}: {}", r.stderr);
+        assert!(
+            assert_one_line(&r).contains("would overwrite"),
+            "{}",
+            r.stderr
+        );
+        assert_eq!(std::fs::read(&victim).unwrap(), before);
+    }
 }
 
 /// Planning the generated scenarios directly and from their files gives the same routes:

@@ -731,3 +731,33 @@ fn chart_margin_on_the_command_line_overrides_the_scenarios() {
         assert!(line.contains("--chart-margin"), "{line}");
     }
 }
+
+#[test]
+fn no_output_overwrites_a_chart_of_the_scenario_or_an_input_under_another_name() {
+    let chart = collection(&[island(4.99, 60.05, 5.01, 60.06, true)]);
+    let d = dir_with(&[
+        ("s.toml", &scenario("charts = [\"c.geojson\"]", "")),
+        ("c.geojson", &chart),
+    ]);
+    // The scenario's own chart, as the report or as the CSV.
+    for args in [
+        &["plan", "s.toml", "-o", "c.geojson"][..],
+        &["plan", "s.toml", "-o", "r.json", "--csv", "./c.geojson"],
+    ] {
+        let r = run_in(&d.path, args);
+        assert_eq!(r.code, 2, "{args:?}: {}", r.stderr);
+        assert!(
+            assert_one_line(&r).contains("would overwrite the chart"),
+            "{}",
+            r.stderr
+        );
+        assert_eq!(fs::read_to_string(d.path.join("c.geojson")).unwrap(), chart);
+    }
+    // A hard link to the scenario is the scenario.
+    fs::hard_link(d.path.join("s.toml"), d.path.join("same.toml")).unwrap();
+    let before = fs::read_to_string(d.path.join("s.toml")).unwrap();
+    let r = run_in(&d.path, &["plan", "s.toml", "-o", "same.toml"]);
+    assert_eq!(r.code, 2, "{}", r.stderr);
+    assert!(assert_one_line(&r).contains("would overwrite the scenario file"));
+    assert_eq!(fs::read_to_string(d.path.join("s.toml")).unwrap(), before);
+}

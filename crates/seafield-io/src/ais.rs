@@ -239,10 +239,28 @@ pub struct AisRead {
     pub first_skips: Vec<Skipped>,
 }
 
-/// An I/O error while reading AIS lines (broken lines are not errors).
+/// Why AIS data could not be read at all (broken lines are not errors: they are skipped).
 #[derive(Debug, thiserror::Error)]
-#[error("reading AIS data: {0}")]
-pub struct AisError(#[from] std::io::Error);
+pub enum AisError {
+    /// The reader failed.
+    #[error("reading AIS data: {0}")]
+    Io(#[from] std::io::Error),
+    /// A line that runs on for more than [`MAX_AIS_RUN_BYTES`] without a newline: not a
+    /// log of sentences (an endless source such as `/dev/zero` would be read for ever).
+    #[error("not AIS text: line {line} runs on for more than {} MiB without a newline", MAX_AIS_RUN_BYTES >> 20)]
+    RunOn {
+        /// The line, 1-based.
+        line: usize,
+    },
+}
+
+/// The most bytes one line may run on for ([`AisError::RunOn`]).
+pub const MAX_AIS_RUN_BYTES: usize = 1 << 20;
+
+/// The longest line read whole, bytes: an NMEA sentence is at most 82 characters, a tag
+/// block adds a few dozen. A longer line is skipped as [`SkipKind::Malformed`], read in
+/// pieces of this size, so that no line costs more memory than this.
+pub const MAX_AIS_LINE_BYTES: usize = 4096;
 
 /// Reads every line of `text` (see the module's documentation).
 pub fn read_ais(text: &str) -> AisRead {
@@ -260,10 +278,33 @@ pub fn read_ais(text: &str) -> AisRead {
 pub fn read_ais_from(mut reader: impl BufRead) -> Result<AisRead, AisError> {
     let mut d = AisDecoder::new();
     let mut buf = Vec::new();
-    loop {
+    // The next piece of a line, at most MAX_AIS_LINE_BYTES; `Ok(false)` at the end.
+    let mut piece = |buf: &mut Vec<u8>| -> Result<bool, AisError> {
         buf.clear();
-        if reader.read_until(b'\n', &mut buf)? == 0 {
+        let limit = MAX_AIS_LINE_BYTES as u64;
+        Ok(std::io::Read::take(&mut reader, limit).read_until(b'\n', buf)? > 0)
+    };
+    loop {
+        if !piece(&mut buf)? {
             break;
+        }
+        if buf.len() == MAX_AIS_LINE_BYTES && !buf.ends_with(b"\n") {
+            d.lines += 1;
+            let line = d.lines;
+            let mut run = buf.len();
+            while piece(&mut buf)? && !buf.ends_with(b"\n") {
+                run += buf.len();
+                if run > MAX_AIS_RUN_BYTES {
+                    return Err(AisError::RunOn { line });
+                }
+            }
+            d.skip(
+                line,
+                1,
+                SkipKind::Malformed,
+                format!("longer than {MAX_AIS_LINE_BYTES} bytes"),
+            );
+            continue;
         }
         match std::str::from_utf8(&buf) {
             Ok(s) => d.push_line(s.trim_end_matches(['\n', '\r'])),

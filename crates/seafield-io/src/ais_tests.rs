@@ -678,3 +678,21 @@ fn the_latest_report_time_leaves_out_own_ship() {
     assert_eq!(latest_report_s(&r.targets), Some(1200.0));
     assert_eq!(latest_report_s(&[]), None);
 }
+
+#[test]
+fn a_line_too_long_is_skipped_and_an_endless_one_refused() {
+    let mut bytes = KNOWN_TYPE_1.as_bytes().to_vec();
+    bytes.push(b'\n');
+    bytes.extend(std::iter::repeat_n(b'x', 3 * MAX_AIS_LINE_BYTES + 5));
+    bytes.push(b'\n');
+    bytes.extend_from_slice(TYPE_18.as_bytes());
+    let r = read_ais_from(&bytes[..]).unwrap();
+    balanced(&r);
+    assert_eq!((r.lines, r.used, r.skipped), (3, 2, 1));
+    assert_eq!(r.first_skips[0].kind, SkipKind::Malformed);
+    assert_eq!(r.first_skips[0].line, 2);
+    // An endless run of zeros (/dev/zero) ends with an error, not with the memory.
+    let zeros = std::io::BufReader::new(std::io::repeat(0));
+    let e = read_ais_from(zeros).unwrap_err();
+    assert!(matches!(e, AisError::RunOn { line: 1 }), "{e}");
+}
