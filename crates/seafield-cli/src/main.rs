@@ -573,8 +573,6 @@ fn plan_command(args: &PlanArgs) -> Result<u8> {
 
 // ---- Vessels and AIS: the summary's encounters line, the breach line, the AIS input ----
 
-/// Refuses an output that would overwrite an input other than the scenario.
-
 /// The summary's lines about other ships: the encounters, one word group per vessel
 /// (`encounters: #0 head-on give-way complied (DCPA 1.21 Nm), ...`), and what the AIS
 /// file added.
