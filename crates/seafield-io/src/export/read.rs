@@ -136,6 +136,39 @@ pub fn parse_route(text: &str, format: RouteFormat) -> Result<RouteFile, RouteEr
 }
 
 /// The 1-based line of byte `offset`.
+/// Line numbers of offsets that only grow, each counted on from the last: one pass over
+/// the text in all (counting from the start for every element made a file of 30 000
+/// points take seconds).
+struct Lines<'t> {
+    text: &'t [u8],
+    offset: usize,
+    line: usize,
+}
+
+impl<'t> Lines<'t> {
+    fn new(text: &'t [u8]) -> Self {
+        Lines {
+            text,
+            offset: 0,
+            line: 1,
+        }
+    }
+
+    /// The line of `offset`; an offset before the last one asked counts from the start.
+    fn at(&mut self, offset: usize) -> usize {
+        let offset = offset.min(self.text.len());
+        if offset < self.offset {
+            (self.offset, self.line) = (0, 1);
+        }
+        self.line += self.text[self.offset..offset]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count();
+        self.offset = offset;
+        self.line
+    }
+}
+
 fn line_of(text: &[u8], offset: usize) -> usize {
     1 + text[..offset.min(text.len())]
         .iter()
@@ -236,6 +269,7 @@ fn read_xml(text: &str, kind: Xml) -> Result<Vec<RouteLine>, RouteError> {
     let mut waypoint_open: Option<(usize, Option<(f64, f64)>)> = None;
     let mut root_seen = false;
     let mut text_target: Option<Vec<u8>> = None;
+    let mut lines = Lines::new(bytes);
     loop {
         let event = reader.read_event().map_err(|e| {
             let line = line_of(bytes, reader.error_position() as usize);
@@ -244,7 +278,7 @@ fn read_xml(text: &str, kind: Xml) -> Result<Vec<RouteLine>, RouteError> {
         // An element's '<' is the last before its end ('<' cannot stand in an attribute).
         let end = (reader.buffer_position() as usize).min(bytes.len());
         let start = bytes[..end].iter().rposition(|&b| b == b'<').unwrap_or(0);
-        let line = line_of(bytes, start);
+        let line = lines.at(start);
         let at = |m: String| RouteError::new(format!("line {line}"), m);
         let (e, empty) = match &event {
             Event::Start(e) => (Some(e.clone()), false),
@@ -572,4 +606,19 @@ fn read_csv(text: &str) -> Result<Vec<RouteLine>, RouteError> {
             RouteCoords::Plane(plane_pts)
         },
     }])
+}
+
+#[cfg(test)]
+mod line_tests {
+    use super::*;
+
+    #[test]
+    fn lines_counted_on_agree_with_counting_from_the_start() {
+        let text = b"<gpx>\n<rte>\n\n<rtept lat=\"1\" lon=\"2\"/>\r\n</rte>\n</gpx>";
+        let mut lines = Lines::new(text);
+        // Growing offsets, a repeat, then one going back.
+        for offset in [0, 3, 6, 6, 11, 12, 13, 40, 45, 1000, 7, 50] {
+            assert_eq!(lines.at(offset), line_of(text, offset), "offset {offset}");
+        }
+    }
 }
