@@ -792,8 +792,9 @@ pub struct Steps<'p, 'a> {
     /// The global guide has found a route from a point of this plan: one exists from
     /// every point of it (see [`Steps::escape`]).
     route_proven: bool,
-    /// Manoeuvre searches made so far.
+    /// Manoeuvre searches made so far, and those of them that found nothing.
     maneuvers: usize,
+    failed_maneuvers: usize,
     /// No withdrawal goes back before this step (the end of the last manoeuvre).
     committed_step: usize,
     /// Whether the last guide path came from the wide level.
@@ -843,6 +844,7 @@ impl<'p, 'a> Steps<'p, 'a> {
             global_stalls: Vec::new(),
             route_proven: false,
             maneuvers: 0,
+            failed_maneuvers: 0,
             committed_step: 0,
             last_wide: false,
             approach: None,

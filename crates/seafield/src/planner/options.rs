@@ -64,6 +64,12 @@ pub struct PlannerOptions {
     pub field_scan_max: usize,
     /// Manoeuvre searches allowed in one plan. Default 50.
     pub max_maneuvers: usize,
+    /// Manoeuvre searches that may find nothing in one plan; after that no more are
+    /// made. A search that finds nothing has spent all its expansions, and a ship that no
+    /// manoeuvre gets out (a goal inside its tightest turn) stalls again and again: 50 of
+    /// them took 10 s of a 20 000-step plan following the walls of an empty sea.
+    /// Default 8.
+    pub max_failed_maneuvers: usize,
     /// States one manoeuvre search may expand. Default 50 000.
     pub maneuver_expansions: usize,
     /// How far along the guide a manoeuvre search must get a turn-limited ship (plus four
@@ -113,6 +119,7 @@ impl Default for PlannerOptions {
             coarse_guide_tolerance: 0.05,
             field_scan_max: 256,
             max_maneuvers: 50,
+            max_failed_maneuvers: 8,
             maneuver_expansions: 50_000,
             maneuver_horizon_nm: 6.0,
             unlimited_search_turn_deg: 45.0,

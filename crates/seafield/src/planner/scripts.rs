@@ -31,7 +31,9 @@ impl Steps<'_, '_> {
 
     fn maneuver_with(&mut self, near_goal_only: bool, turn: f64) -> bool {
         let pl = self.planner;
-        if self.maneuvers >= pl.options.max_maneuvers {
+        if self.maneuvers >= pl.options.max_maneuvers
+            || self.failed_maneuvers >= pl.options.max_failed_maneuvers
+        {
             return false;
         }
         let goal = &pl.scenario.goal;
@@ -90,7 +92,10 @@ impl Steps<'_, '_> {
                 };
                 true
             }
-            _ => false,
+            _ => {
+                self.failed_maneuvers += 1;
+                false
+            }
         }
     }
 
