@@ -469,18 +469,32 @@ impl Steps<'_, '_> {
         let pl = self.planner;
         let s = pl.scenario;
         let motion = pl.motion();
-        let mut worst = f64::INFINITY;
-        for (k, v) in pl.vessels.iter().enumerate() {
-            let clear = (pl.safety_nm() + v.radius_nm) * (1.0 + pl.options.traffic.clear_margin);
-            if let Some(least) = manoeuvre::least_distance_nm(
+        let horizon_s = s.colregs.horizon_s;
+        let clear = |k: usize| {
+            (pl.safety_nm() + pl.vessels[k].radius_nm) * (1.0 + pl.options.traffic.clear_margin)
+        };
+        let bound = |k: usize| {
+            manoeuvre::least_distance_bound_nm(from, &motion, &movers[k], horizon_s) - clear(k)
+        };
+        let margin = |k: usize| {
+            manoeuvre::least_distance_nm(
                 from,
                 from_course_deg,
                 course_deg,
                 &motion,
                 &movers[k],
-                s.colregs.horizon_s,
-            ) {
-                worst = worst.min(least - clear);
+                horizon_s,
+            )
+            .map(|least| least - clear(k))
+        };
+        // Only the vessels whose bound is below the worst margin so far: the others
+        // cannot lower it (most of a crowded AIS picture is far away).
+        let mut worst = f64::INFINITY;
+        for k in 0..pl.vessels.len() {
+            if bound(k) < worst {
+                if let Some(m) = margin(k) {
+                    worst = worst.min(m);
+                }
             }
         }
         worst

@@ -715,15 +715,21 @@ impl<'a> Judge<'a> {
         while d <= max + 1e-9 {
             let c = crate::units::normalize_course_deg(own.course_deg + d);
             let clear = bare.iter().all(|(m, required)| {
-                super::manoeuvre::least_distance_nm(
+                super::manoeuvre::least_distance_bound_nm(
                     own.position,
-                    own.course_deg,
-                    c,
                     &self.motion,
                     m,
                     self.cfg.horizon_s,
-                )
-                .is_none_or(|l| l >= *required)
+                ) >= *required
+                    || super::manoeuvre::least_distance_nm(
+                        own.position,
+                        own.course_deg,
+                        c,
+                        &self.motion,
+                        m,
+                        self.cfg.horizon_s,
+                    )
+                    .is_none_or(|l| l >= *required)
             });
             if clear {
                 return true;

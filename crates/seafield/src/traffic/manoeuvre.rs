@@ -60,6 +60,15 @@ impl Motion {
     }
 }
 
+/// A lower bound of [`least_distance_nm`] whatever own ship does: the distance now less
+/// how far the two can close within `horizon_s` at their speeds, Nm (may be negative).
+/// A vessel whose bound is beyond what is asked needs no closer look: in a log of
+/// thousands of AIS targets, most are.
+pub fn least_distance_bound_nm(from: Vec2, motion: &Motion, other: &Mover, horizon_s: f64) -> f64 {
+    let closing_kn = motion.speed_kn + other.velocity_kn.norm();
+    from.distance(other.position) - closing_kn * horizon_s.max(0.0) / 3600.0
+}
+
 /// The least distance between own ship and `other` over `[0, horizon_s]` when own ship,
 /// at `from` on `from_course_deg` at t = 0, turns onto `course_deg` at her largest rate
 /// (step by step) and holds it. `None` when, after the turn, the ships are opening and the
@@ -137,8 +146,10 @@ pub fn can_wait_a_step(
                 continue;
             }
             let clear = others.iter().all(|(m, clear_nm)| {
-                least_distance_nm(ahead, course_deg, c, motion, &later(m), horizon_s)
-                    .is_none_or(|l| l >= *clear_nm)
+                let m = later(m);
+                least_distance_bound_nm(ahead, motion, &m, horizon_s) >= *clear_nm
+                    || least_distance_nm(ahead, course_deg, c, motion, &m, horizon_s)
+                        .is_none_or(|l| l >= *clear_nm)
             });
             if clear {
                 return true;
