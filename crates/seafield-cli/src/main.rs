@@ -573,6 +573,9 @@ fn plan_command(args: &PlanArgs) -> Result<u8> {
 
 // ---- Vessels and AIS: the summary's encounters line, the breach line, the AIS input ----
 
+/// Up to this many vessels, the summary names every one, dangerous or not.
+const MAX_QUIET_ENCOUNTERS_NAMED: usize = 8;
+
 /// The summary's lines about other ships: the encounters, one word group per vessel
 /// (`encounters: #0 head-on give-way complied (DCPA 1.21 Nm), ...`), and what the AIS
 /// file added.
@@ -582,7 +585,18 @@ fn traffic_summary(encounters: &[ReportEncounter], ais: Option<&ais::AisAdded>) 
         s += &a.line;
     }
     if !encounters.is_empty() {
-        let words: Vec<String> = encounters.iter().map(ReportEncounter::summary).collect();
+        // A crowded picture (an AIS log) names only the vessels that became dangerous.
+        let crowded = encounters.len() > MAX_QUIET_ENCOUNTERS_NAMED;
+        let quiet = |e: &&ReportEncounter| crowded && e.encounter == "safe";
+        let mut words: Vec<String> = encounters
+            .iter()
+            .filter(|e| !quiet(e))
+            .map(ReportEncounter::summary)
+            .collect();
+        let never = encounters.iter().filter(quiet).count();
+        if never > 0 {
+            words.push(format!("{never} more never dangerous"));
+        }
         s += &format!("  encounters: {}\n", words.join(", "));
     }
     s

@@ -529,3 +529,27 @@ fn garbage_ais_input_is_never_fatal() {
     );
     assert!(r.stdout.contains("0 targets"), "{}", r.stdout);
 }
+
+#[test]
+fn a_crowded_picture_names_only_the_dangerous_vessels_in_the_summary() {
+    // The head-on vessel and twelve far to the east, on courses away: never dangerous.
+    let mut text = HEAD_ON.to_owned();
+    for k in 0..12 {
+        text += &format!(
+            "[[vessels]]\nposition = [{}, 5.0]\ncourse = 90.0\nspeed = 8.0\n",
+            40.0 + 3.0 * k as f64
+        );
+    }
+    let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), "crowd.toml", &text);
+    let r = run_in(dir.path(), &["plan", "crowd.toml", "-o", "report.json"]);
+    let report = read_json(&dir.path().join("report.json"));
+    check_traffic(&r, &report, 13);
+    let line = r
+        .stdout
+        .lines()
+        .find(|l| l.starts_with("  encounters: "))
+        .expect("an encounters line");
+    assert!(line.starts_with("  encounters: #0 head-on"), "{line}");
+    assert!(line.ends_with(", 12 more never dangerous"), "{line}");
+}
