@@ -438,8 +438,10 @@ fn check_outputs(inputs: &[(&str, &Path)], outputs: &[(&str, &Path)]) -> Result<
 /// Runs `seafield plan`: the exit code of a plan, or an error for invalid input (exit 2).
 fn plan_command(args: &PlanArgs) -> Result<u8> {
     if let Some(m) = args.chart_margin {
-        if !(m.is_finite() && m > 0.0) {
-            bail!("--chart-margin {m}: must be a finite number of Nm greater than 0");
+        // As the file's chart_margin: the region must stay within the frame's reach.
+        let most = seafield::frame::MAX_RADIUS_NM;
+        if !(m.is_finite() && m > 0.0 && m <= most) {
+            bail!("--chart-margin {m}: must be greater than 0 and at most {most} Nm");
         }
     }
     let read = read_scenario_file_with(&args.scenario, args.chart_margin)?;

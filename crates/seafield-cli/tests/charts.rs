@@ -724,7 +724,7 @@ fn chart_margin_on_the_command_line_overrides_the_scenarios() {
         r.stdout
     );
     // A margin that is no length: one line, exit 2.
-    for bad in ["nan", "-3", "0"] {
+    for bad in ["nan", "-3", "0", "1001", "1e5"] {
         let r = plan(&d.path, &["--chart", "c.geojson", "--chart-margin", bad]);
         assert_eq!(r.code, 2, "{bad}: {}{}", r.stdout, r.stderr);
         let line = assert_one_line(&r);
