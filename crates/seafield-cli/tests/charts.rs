@@ -761,3 +761,15 @@ fn no_output_overwrites_a_chart_of_the_scenario_or_an_input_under_another_name()
     assert!(assert_one_line(&r).contains("would overwrite the scenario file"));
     assert_eq!(fs::read_to_string(d.path.join("s.toml")).unwrap(), before);
 }
+
+#[test]
+fn an_empty_chart_name_is_refused_naming_its_key() {
+    let d = dir_with(&[("s.toml", &scenario("charts = [\"a.geojson\", \" \"]", ""))]);
+    let r = plan(&d.path, &[]);
+    assert_eq!(r.code, 2, "{}", r.stdout);
+    let line = assert_one_line(&r);
+    assert!(
+        line.contains("s.toml: charts[1] = \" \": must name a GeoJSON file"),
+        "{line}"
+    );
+}

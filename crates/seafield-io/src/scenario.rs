@@ -906,8 +906,16 @@ fn build_charts(
     if let Some(u) = ukc {
         options.under_keel_clearance_m = u;
     }
+    let files = files.unwrap_or_default();
+    if let Some(k) = files.iter().position(|f| f.trim().is_empty()) {
+        return Err(Kind::Invalid(ValidationError {
+            field: format!("charts[{k}]"),
+            value: format!("{:?}", files[k]),
+            problem: "must name a GeoJSON file".into(),
+        }));
+    }
     Ok(ChartSet {
-        files: files.unwrap_or_default(),
+        files,
         options,
         region: None,
         loaded: Vec::new(),
