@@ -329,8 +329,9 @@ fn distance(field: &str, v: f64) -> Result<(), ValidationError> {
     }
 }
 
-/// The fastest vessel a scenario may hold, knots: faster than any ship afloat, and slow
-/// enough that its track over a plan's time stays within the coordinates' range.
+/// The fastest ship a scenario may hold, own ship or vessel, knots: faster than any ship
+/// afloat, and slow enough that its track over a plan's time stays within the
+/// coordinates' range.
 pub const MAX_VESSEL_SPEED_KN: f64 = 1000.0;
 
 fn validate_colregs(c: &crate::traffic::colregs::ColregsConfig) -> Result<(), ValidationError> {
@@ -414,7 +415,8 @@ impl Scenario {
     /// Checks the whole scenario before planning.
     ///
     /// # Errors
-    /// The first bad value: non-finite numbers, speed or time step not positive, negative
+    /// The first bad value: non-finite numbers, speed or time step not positive (or a speed
+    /// above [`MAX_VESSEL_SPEED_KN`]), negative
     /// radii or distances, a detection range not greater than the safety distance, a polygon
     /// with fewer than 3 distinct vertices, zero area or crossing edges, a step V·dt shorter
     /// than [`MIN_STEP_RELATIVE`] × [`Scenario::coordinate_scale_nm`] or longer than
@@ -425,6 +427,13 @@ impl Scenario {
         finite_point("ship.position", s.position)?;
         finite("ship.course", s.course_deg)?;
         positive("ship.speed", s.speed_kn)?;
+        if s.speed_kn > MAX_VESSEL_SPEED_KN {
+            return Err(bad(
+                "ship.speed",
+                fmt_num(s.speed_kn),
+                format!("must be at most {MAX_VESSEL_SPEED_KN} kn"),
+            ));
+        }
         if let Some(r) = s.max_turn_rate_deg_per_min {
             positive("ship.max_turn_rate", r)?;
         }
@@ -849,6 +858,14 @@ mod tests {
         let mut s = scenario();
         s.ship.speed_kn = 0.0;
         assert_eq!(s.validate().unwrap_err().field, "ship.speed");
+        // Too fast is the speed's fault, not the time step's (the step would be infinite).
+        let mut s = scenario();
+        s.ship.speed_kn = 1e308;
+        let e = s.validate().unwrap_err();
+        assert_eq!(
+            (e.field.as_str(), e.value.as_str()),
+            ("ship.speed", "1e308")
+        );
         let mut s = scenario();
         s.planner.detection_range_nm = 1.0;
         assert_eq!(s.validate().unwrap_err().field, "planner.detection_range");
