@@ -715,21 +715,15 @@ impl<'a> Judge<'a> {
         while d <= max + 1e-9 {
             let c = crate::units::normalize_course_deg(own.course_deg + d);
             let clear = bare.iter().all(|(m, required)| {
-                super::manoeuvre::least_distance_bound_nm(
+                super::manoeuvre::keeps_clear(
                     own.position,
+                    own.course_deg,
+                    c,
                     &self.motion,
                     m,
                     self.cfg.horizon_s,
-                ) >= *required
-                    || super::manoeuvre::least_distance_nm(
-                        own.position,
-                        own.course_deg,
-                        c,
-                        &self.motion,
-                        m,
-                        self.cfg.horizon_s,
-                    )
-                    .is_none_or(|l| l >= *required)
+                    *required,
+                )
             });
             if clear {
                 return true;

@@ -69,6 +69,24 @@ pub fn least_distance_bound_nm(from: Vec2, motion: &Motion, other: &Mover, horiz
     from.distance(other.position) - closing_kn * horizon_s.max(0.0) / 3600.0
 }
 
+/// Whether own ship, turning from `from_course_deg` onto `course_deg` as
+/// [`least_distance_nm`] has her, keeps at least `clear_nm` from `other` within
+/// `horizon_s`: at once when [`least_distance_bound_nm`] says so, else by the exact
+/// least distance.
+pub fn keeps_clear(
+    from: Vec2,
+    from_course_deg: f64,
+    course_deg: f64,
+    motion: &Motion,
+    other: &Mover,
+    horizon_s: f64,
+    clear_nm: f64,
+) -> bool {
+    least_distance_bound_nm(from, motion, other, horizon_s) >= clear_nm
+        || least_distance_nm(from, from_course_deg, course_deg, motion, other, horizon_s)
+            .is_none_or(|l| l >= clear_nm)
+}
+
 /// The least distance between own ship and `other` over `[0, horizon_s]` when own ship,
 /// at `from` on `from_course_deg` at t = 0, turns onto `course_deg` at her largest rate
 /// (step by step) and holds it. `None` when, after the turn, the ships are opening and the
@@ -147,9 +165,7 @@ pub fn can_wait_a_step(
             }
             let clear = others.iter().all(|(m, clear_nm)| {
                 let m = later(m);
-                least_distance_bound_nm(ahead, motion, &m, horizon_s) >= *clear_nm
-                    || least_distance_nm(ahead, course_deg, c, motion, &m, horizon_s)
-                        .is_none_or(|l| l >= *clear_nm)
+                keeps_clear(ahead, course_deg, c, motion, &m, horizon_s, *clear_nm)
             });
             if clear {
                 return true;
