@@ -589,7 +589,8 @@ fn traffic_summary(encounters: &[ReportEncounter], ais: Option<&ais::AisAdded>) 
     if !encounters.is_empty() {
         // A crowded picture (an AIS log) names only the vessels that became dangerous.
         let crowded = encounters.len() > MAX_QUIET_ENCOUNTERS_NAMED;
-        let quiet = |e: &&ReportEncounter| crowded && e.encounter == "safe";
+        let safe = seafield::traffic::colregs::Encounter::Safe.name();
+        let quiet = |e: &&ReportEncounter| crowded && e.encounter == safe;
         let mut words: Vec<String> = encounters
             .iter()
             .filter(|e| !quiet(e))
