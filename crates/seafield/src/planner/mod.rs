@@ -871,19 +871,20 @@ impl<'p, 'a> Steps<'p, 'a> {
             });
             return steps;
         }
-        if s.planner.follow_guide && steps.reference() {
-            // Follow the widest guide the ship has room for (the reference keeps the
-            // safety distance only).
+        // Following the guide from the start, or (a goal with no room to turn round it)
+        // only its final approach once near: the widest guide the ship has room for (the
+        // reference keeps the safety distance only).
+        let follow = s.planner.follow_guide;
+        if (follow || planner.goal_is_tight()) && steps.reference() {
             if let GuidePath::Path(path) = planner.guide().path(s.ship.position, planner.target) {
-                steps.mode = planner.guide_mode(path, None);
-            }
-        } else if planner.goal_is_tight() && steps.reference() {
-            if let GuidePath::Path(path) = planner.guide().path(s.ship.position, planner.target) {
-                if let Mode::Guide { exact, .. } = planner.guide_mode(path, None) {
+                let mode = planner.guide_mode(path, None);
+                if let (false, Mode::Guide { exact, .. }) = (follow, &mode) {
                     steps.approach = exact
                         .last()
                         .filter(|p| p.margin_nm.is_infinite())
                         .map(|p| p.entry);
+                } else {
+                    steps.mode = mode;
                 }
             }
         }
