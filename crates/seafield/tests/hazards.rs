@@ -355,3 +355,41 @@ fn a_ring_of_lines_closes_like_a_polygon() {
         other => panic!("{other:?}"),
     }
 }
+
+/// A round island of `n` vertices, radius 5 Nm with a ripple of ±0.05 Nm, about (0, 10).
+fn rippled_island(n: usize) -> Obstacle {
+    let ring = (0..n)
+        .map(|k| {
+            let a = std::f64::consts::TAU * k as f64 / n as f64;
+            let r = 5.0 + 0.05 * (37.0 * a).sin();
+            v(r * a.cos(), 10.0 + r * a.sin())
+        })
+        .collect();
+    Obstacle::Polygon(Polygon::new(ring))
+}
+
+#[test]
+fn following_the_guide_round_a_large_island_searches_its_coarse_outline_first() {
+    // 4 000 edges: above the local_whole_edges of the defaults, so the start-to-goal guide
+    // is searched on the coarse outline first (exactly safe, a little longer); the exact
+    // graph of a 10⁶-vertex coast took 40 s.
+    let island = rippled_island(4000);
+    let mut s = common::scenario(v(0.0, 0.0), v(0.0, 20.0), vec![island]);
+    s.planner.follow_guide = true;
+    let p = reached_safely(&s);
+    let reference = seafield::Planner::new(&s)
+        .unwrap()
+        .shortest_safe_path()
+        .length_nm()
+        .expect("a path round the island");
+    let exact = Guide::new(&s.obstacles, s.planner.safety_distance_nm)
+        .path(s.ship.position, s.goal.position)
+        .length_nm()
+        .expect("the exact guide's path");
+    assert!(
+        reference >= exact - 1e-9 && reference <= 1.01 * exact,
+        "reference {reference} Nm against the exact guide's {exact} Nm"
+    );
+    let route = seafield::metrics::length_to_goal_nm(&p.points, s.goal.position);
+    assert!(route >= exact - 1e-6, "route {route} Nm shorter than {exact} Nm");
+}

@@ -247,10 +247,11 @@ impl<'a> Planner<'a> {
         )
     }
 
-    /// The guides over the whole chart for a stall's escape: [`Planner::guide`]'s,
-    /// unless some obstacle is large enough for a coarse outline; then guides of their
-    /// own over the same trees whose first search is the coarse outline's. The reference
-    /// path ([`Planner::shortest_safe_path`]) stays the exact guide's.
+    /// The guides over the whole chart for a stall's escape, the start-to-goal guide
+    /// ([`Planner::shortest_safe_path`]) and the path followed from the start:
+    /// [`Planner::guide`]'s, unless some obstacle is large enough for a coarse outline;
+    /// then guides of their own over the same trees whose first search is the coarse
+    /// outline's.
     fn escape_guide(&self) -> &Guides<'a> {
         self.escape_guide
             .get_or_init(|| {
@@ -311,9 +312,15 @@ impl<'a> Planner<'a> {
     /// for the length ratio, and the proof when the goal is unreachable. [`Planner::plan`]
     /// computes it only when it needs it (a stall, or `follow_guide`); this computes it
     /// on demand, reusing the guide's graph.
+    ///
+    /// Among obstacles of more than [`PlannerOptions::local_whole_edges`] edges (a coast)
+    /// it is searched on their coarse outline first, as the stalls' guides are
+    /// ([`PlannerOptions::coarse_guide_tolerance`]): exactly safe, but up to about 1 %
+    /// longer than the shortest round a big island. The exact graph of a 10⁶-vertex coast
+    /// took 40 s of a 41 s `seafield plan` with `follow_guide`.
     pub fn shortest_safe_path(&self) -> GuidePath {
         let s = self.scenario;
-        self.guide()
+        self.escape_guide()
             .path_within(s.ship.position, self.target, Prefer::Narrow)
             .0
     }
@@ -876,7 +883,8 @@ impl<'p, 'a> Steps<'p, 'a> {
         // reference keeps the safety distance only).
         let follow = s.planner.follow_guide;
         if (follow || planner.goal_is_tight()) && steps.reference() {
-            if let GuidePath::Path(path) = planner.guide().path(s.ship.position, planner.target) {
+            let guide = planner.escape_guide();
+            if let GuidePath::Path(path) = guide.path(s.ship.position, planner.target) {
                 let mode = planner.guide_mode(path, None);
                 if let (false, Mode::Guide { exact, .. }) = (follow, &mode) {
                     steps.approach = exact
