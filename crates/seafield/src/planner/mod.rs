@@ -203,34 +203,33 @@ impl<'a> Planner<'a> {
     /// The guide over the obstacles within the local radius of `center`: cheap to build
     /// among thousands of obstacles, and enough to get out of the trap at hand.
     fn local_guide(&self, center: Vec2) -> Guides<'a> {
+        let r = self.local_radius_nm;
         let mut prims = Vec::new();
-        self.index
-            .primitives_near(center, self.local_radius_nm, &mut prims);
+        self.index.primitives_near(center, r, &mut prims);
         let mut ids: Vec<usize> = prims.iter().map(|p| p.obstacle).collect();
         ids.sort_unstable();
         ids.dedup();
+        // The box `primitives_near` looked in.
+        let (lo, hi) = (center - Vec2::new(r, r), center + Vec2::new(r, r));
         let mut obstacles = Vec::with_capacity(ids.len());
         for &i in &ids {
             let o = &self.scenario.obstacles[i];
+            // A long coast is not copied: only its edges near the stall (those
+            // `primitives_near` found), as the polylines they form. Fewer obstacles than
+            // the chart, so the local guide's "unreachable" still means none among all.
+            let lines = |points: &[Vec2], closed: bool| {
+                runs_near(points, closed, lo, hi)
+                    .into_iter()
+                    .map(|c| Obstacle::Line(Polyline::new(c)))
+            };
             match o {
-                // A long coast is not copied: only its edges near the stall, as the
-                // polylines they form. Fewer obstacles than the chart, so the local guide's
-                // "unreachable" still means none among all.
                 Obstacle::Polygon(p) if p.edge_count() > self.options.local_whole_edges => {
-                    let near = prims.iter().filter(|q| q.obstacle == i);
-                    obstacles.extend(
-                        chains(near)
-                            .into_iter()
-                            .map(|c| Obstacle::Line(Polyline::new(c))),
-                    );
+                    for ring in std::iter::once(p).chain(p.holes()) {
+                        obstacles.extend(lines(ring.vertices(), true));
+                    }
                 }
                 Obstacle::Line(l) if l.points().len() > self.options.local_whole_edges => {
-                    let near = prims.iter().filter(|q| q.obstacle == i);
-                    obstacles.extend(
-                        chains(near)
-                            .into_iter()
-                            .map(|c| Obstacle::Line(Polyline::new(c))),
-                    );
+                    obstacles.extend(lines(l.points(), false));
                 }
                 _ => obstacles.push(o.clone()),
             }
@@ -520,49 +519,48 @@ impl<'a> Planner<'a> {
     }
 }
 
-/// The polylines that edges form where one ends where the next begins (a ring's edges in
-/// order), each as its points; a closed run comes back to its first point.
-fn chains<'p>(edges: impl Iterator<Item = &'p Primitive>) -> Vec<Vec<Vec2>> {
-    use std::collections::HashMap;
-    let key = |v: Vec2| (v.x.to_bits(), v.y.to_bits());
-    let segs: Vec<(Vec2, Vec2)> = edges
-        .filter_map(|p| match p.shape {
-            crate::index::Shape::Edge { a, b } => Some((a, b)),
-            crate::index::Shape::Circle { .. } => None,
-        })
-        .collect();
-    let mut from: HashMap<(u64, u64), usize> = HashMap::with_capacity(segs.len());
-    let mut has_pred = vec![false; segs.len()];
-    for (k, &(a, _)) in segs.iter().enumerate() {
-        from.insert(key(a), k);
+/// The runs of consecutive edges of `points` (a ring when `closed`, else an open
+/// polyline) whose boxes meet the box `lo`–`hi` (as an R-tree's envelope query finds
+/// them), each as its points, in the order of the edges; a ring whose every edge meets the
+/// box comes back to its first point. A scan of the points: a coast of 10⁶ vertices costs
+/// a few milliseconds, where joining the edges found by the tree took a hash map of them.
+fn runs_near(points: &[Vec2], closed: bool, lo: Vec2, hi: Vec2) -> Vec<Vec<Vec2>> {
+    let n = points.len();
+    let edges = if closed { n } else { n.saturating_sub(1) };
+    let edge = |k: usize| (points[k], points[if k + 1 == n { 0 } else { k + 1 }]);
+    let meets = |k: usize| {
+        let (a, b) = edge(k);
+        a.x.min(b.x) <= hi.x && a.x.max(b.x) >= lo.x && a.y.min(b.y) <= hi.y && a.y.max(b.y) >= lo.y
+    };
+    let inside: Vec<bool> = (0..edges).map(meets).collect();
+    if closed && edges > 0 && inside.iter().all(|&m| m) {
+        let mut ring = points.to_vec();
+        ring.push(points[0]);
+        return vec![ring];
     }
-    for &(_, b) in &segs {
-        if let Some(&k) = from.get(&key(b)) {
-            has_pred[k] = true;
-        }
-    }
-    let mut used = vec![false; segs.len()];
+    // A ring is walked from an edge that does not meet the box, so that no run is cut
+    // where the ring closes.
+    let first = if closed {
+        inside.iter().position(|&m| !m).unwrap_or(0)
+    } else {
+        0
+    };
     let mut out = Vec::new();
-    // Open runs from their first edge, then what is left (closed runs) from anywhere.
-    let order: Vec<usize> = (0..segs.len())
-        .filter(|&k| !has_pred[k])
-        .chain(0..segs.len())
-        .collect();
-    for k0 in order {
-        if used[k0] {
-            continue;
-        }
-        let mut pts = vec![segs[k0].0];
-        let mut k = k0;
-        loop {
-            used[k] = true;
-            pts.push(segs[k].1);
-            match from.get(&key(segs[k].1)) {
-                Some(&next) if !used[next] => k = next,
-                _ => break,
+    let mut run: Vec<Vec2> = Vec::new();
+    for j in 0..edges {
+        let k = (first + j) % edges;
+        if inside[k] {
+            let (a, b) = edge(k);
+            if run.is_empty() {
+                run.push(a);
             }
+            run.push(b);
+        } else if !run.is_empty() {
+            out.push(std::mem::take(&mut run));
         }
-        out.push(pts);
+    }
+    if !run.is_empty() {
+        out.push(run);
     }
     out
 }
@@ -1225,6 +1223,50 @@ mod tests {
             vessels: vec![],
             colregs: Default::default(),
             planner: PlannerConfig::default(),
+        }
+    }
+
+    proptest::proptest! {
+        /// The runs cover exactly the edges whose boxes meet the box (an R-tree of the
+        /// edges finds the same), each edge once, in runs of consecutive edges.
+        #[test]
+        fn runs_near_are_the_edges_an_envelope_query_finds(
+            pts in proptest::collection::vec((-10.0..10.0f64, -10.0..10.0f64), 2..40),
+            closed: bool,
+            (cx, cy, r) in (-10.0..10.0f64, -10.0..10.0f64, 0.0..12.0f64),
+        ) {
+            use rstar::{AABB, RTree, RTreeObject};
+            let points: Vec<Vec2> = pts.iter().map(|&(x, y)| Vec2::new(x, y)).collect();
+            let n = points.len();
+            let edges = if closed { n } else { n - 1 };
+            let edge = |k: usize| (points[k], points[(k + 1) % n]);
+            struct E(Vec2, Vec2);
+            impl RTreeObject for E {
+                type Envelope = AABB<[f64; 2]>;
+                fn envelope(&self) -> Self::Envelope {
+                    AABB::from_corners([self.0.x, self.0.y], [self.1.x, self.1.y])
+                }
+            }
+            let tree = RTree::bulk_load((0..edges).map(|k| E(edge(k).0, edge(k).1)).collect());
+            let env = AABB::from_corners([cx - r, cy - r], [cx + r, cy + r]);
+            let mut want: Vec<(Vec2, Vec2)> =
+                tree.locate_in_envelope_intersecting(&env).map(|e| (e.0, e.1)).collect();
+            let (lo, hi) = (Vec2::new(cx - r, cy - r), Vec2::new(cx + r, cy + r));
+            let runs = runs_near(&points, closed, lo, hi);
+            let mut got: Vec<(Vec2, Vec2)> =
+                runs.iter().flat_map(|run| run.windows(2).map(|w| (w[0], w[1]))).collect();
+            let key = |e: &(Vec2, Vec2)| (e.0.x, e.0.y, e.1.x, e.1.y);
+            want.sort_by(|a, b| key(a).partial_cmp(&key(b)).unwrap());
+            got.sort_by(|a, b| key(a).partial_cmp(&key(b)).unwrap());
+            proptest::prop_assert_eq!(&got, &want);
+            // Runs are separated by an edge that does not meet the box: no two runs join.
+            if runs.len() > 1 {
+                for (i, a) in runs.iter().enumerate() {
+                    for b in &runs[i + 1..] {
+                        proptest::prop_assert!(a.last() != b.first() && a.first() != b.last());
+                    }
+                }
+            }
         }
     }
 
