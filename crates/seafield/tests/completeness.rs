@@ -244,3 +244,52 @@ fn the_corridor_reference_length_is_the_whole_guides() {
     }
     assert!(checked >= 8, "only {checked} plans filled their guide");
 }
+
+/// The reference of a plan that reached is no longer than its route: the route is a safe
+/// path, so the shortest is at most as long. Generated scenarios where it was 1.2 to 2.7
+/// times longer: a start on an obstacle's safety boundary, inside the guide's outline
+/// there, from which the search found only the way round another obstacle (boundary
+/// starts); a gap the coarsest graph's corners closed, where a finer one passes (the
+/// offset gap).
+#[test]
+fn the_reference_is_no_longer_than_a_route_that_reached() {
+    let cases = [
+        (Category::BoundaryStart, 3656797839487059846),
+        (Category::BoundaryStart, 10083454875132762757),
+        (Category::BoundaryStart, 3040283014769588364),
+        (Category::OffsetGap, 184802176842946496),
+    ];
+    for (category, seed) in cases {
+        let g = generate(category, seed);
+        let s = &g.scenario;
+        let planner = Planner::new(s).expect("generated scenarios validate");
+        let mut plan = planner.plan();
+        assert!(plan.outcome.is_reached(), "{} #{seed}", category.name());
+        planner.fill_guide(&mut plan);
+        let reference = seafield::geometry::polyline_length_nm(plan.guide.as_deref().unwrap());
+        let route = seafield::metrics::length_to_goal_nm(&plan.points, s.goal.position);
+        assert!(
+            reference <= route + 1e-9,
+            "{} #{seed}: reference {reference} Nm, route {route} Nm",
+            category.name()
+        );
+        let c = route_clearance(
+            &plan
+                .guide
+                .unwrap()
+                .iter()
+                .map(|&position| seafield::TrajectoryPoint {
+                    t_s: 0.0,
+                    position,
+                    course_deg: 0.0,
+                })
+                .collect::<Vec<_>>(),
+            &s.obstacles,
+        );
+        assert!(
+            c >= s.planner.safety_distance_nm - 1e-9,
+            "{} #{seed}: the reference comes within {c} Nm",
+            category.name()
+        );
+    }
+}

@@ -391,5 +391,8 @@ fn following_the_guide_round_a_large_island_searches_its_coarse_outline_first() 
         "reference {reference} Nm against the exact guide's {exact} Nm"
     );
     let route = seafield::metrics::length_to_goal_nm(&p.points, s.goal.position);
-    assert!(route >= exact - 1e-6, "route {route} Nm shorter than {exact} Nm");
+    assert!(
+        route >= exact - 1e-6,
+        "route {route} Nm shorter than {exact} Nm"
+    );
 }

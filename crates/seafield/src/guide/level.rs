@@ -56,6 +56,40 @@ pub(super) struct Level {
     pub(super) extent: f64,
 }
 
+/// How far the outline of `level` is inflated beyond the clearance, Nm.
+pub(super) fn outline_margin(guide: &Guide<'_>, level: usize) -> f64 {
+    (guide.check * 1e-3 + 1e-12 * guide.scale) / 10f64.powi(level as i32)
+}
+
+/// Sides of the polygon circumscribing a circle of radius `r` inflated by `inflate` (the
+/// clearance `c` plus the margin), `refine` times finer than the coarsest: vertices at
+/// most ~1 % of the clearance beyond the inflated circle.
+fn circle_sides(r: f64, c: f64, inflate: f64, refine: usize) -> usize {
+    let rel = (0.01 * c.max(0.25 * r).max(MIN_CLEARANCE) / (r + inflate)).min(0.0086);
+    let n0 = (PI / (2.0 * rel).sqrt()).ceil().clamp(24.0, 128.0) as usize;
+    (n0 * refine).min(1024)
+}
+
+/// Largest angle of a ring corner's arc between two vertices, rad.
+fn corner_step(refine: usize) -> f64 {
+    TAU / (24 * refine) as f64
+}
+
+/// How far beyond the clearance the coarsest outline of `shape` may stand, Nm: its
+/// vertices (a circle's polygon, a ring's corners) are no farther off.
+pub(super) fn outline_excess(guide: &Guide<'_>, shape: &crate::index::Shape) -> f64 {
+    let (c, margin) = (guide.check, outline_margin(guide, 0));
+    let inflate = c + margin;
+    match *shape {
+        crate::index::Shape::Circle { radius_nm, .. } => {
+            let r = radius_nm.max(0.0);
+            let n = circle_sides(r, c, inflate, 1);
+            (r + inflate) / (PI / n as f64).cos() - r - c
+        }
+        crate::index::Shape::Edge { .. } => inflate / (0.5 * corner_step(1)).cos() - c,
+    }
+}
+
 impl Level {
     /// The nodes of `shapes` at approximation `level`; the rings' corners circumscribe
     /// the clearance plus `ring_excess` (the tolerance of a coarse outline, whose rings
@@ -67,7 +101,7 @@ impl Level {
         ring_excess: f64,
     ) -> Level {
         let c = guide.check;
-        let margin = (c * 1e-3 + 1e-12 * guide.scale) / 10f64.powi(level as i32);
+        let margin = outline_margin(guide, level);
         let inflate = c + margin;
         let refine = 4usize.pow(level as u32);
         let mut groups = Vec::new();
@@ -78,10 +112,7 @@ impl Level {
             std::collections::HashMap::new();
         for &(center, r) in &shapes.circles {
             let big_r = r + inflate;
-            // Vertices at most ~1 % of the clearance beyond the inflated circle.
-            let rel = (0.01 * c.max(0.25 * r).max(MIN_CLEARANCE) / big_r).min(0.0086);
-            let n0 = (PI / (2.0 * rel).sqrt()).ceil().clamp(24.0, 128.0) as usize;
-            let n = (n0 * refine).min(1024);
+            let n = circle_sides(r, c, inflate, refine);
             let occ = (r + c) * (1.0 - 1e-9);
             let delta = TAU / n as f64;
             let table = tables
@@ -114,7 +145,7 @@ impl Level {
             });
             max_excess = max_excess.max(groups[g].rho - r - c);
         }
-        let step = TAU / (24 * refine) as f64;
+        let step = corner_step(refine);
         for ring in &shapes.rings {
             let n = ring.len();
             let mut vertex_group = vec![NONE; n];

@@ -633,6 +633,84 @@ impl<'a> Guide<'a> {
             stats.straight = true;
             return (GuidePath::Path(vec![start, goal]), stats);
         }
+        // An end on (or just off) an obstacle's safety boundary is inside the graph's
+        // outline there, whose corners stand off the boundary: from it, only the edges to
+        // a corner within a fraction of the outline's side clear the obstacle, and the
+        // search may find the way round the far side (a stall at the safety distance, a
+        // start on the boundary: 2.4 times the shortest length found). The search then
+        // goes from the point a little way straight out, the first (or last) leg joining
+        // the two; they are connected, so when it finds nothing the answer is the end's own.
+        let (s2, g2) = (self.lift(start), self.lift(goal));
+        if (s2, g2) != (start, goal) {
+            let (lifted, lifted_stats) = self.path_between(s2, g2, stats);
+            if let GuidePath::Path(mut points) = lifted {
+                if s2 != start {
+                    points.insert(0, start);
+                }
+                if g2 != goal {
+                    points.push(goal);
+                }
+                return (GuidePath::Path(points), lifted_stats);
+            }
+            stats = lifted_stats;
+        }
+        self.path_between(start, goal, stats)
+    }
+
+    /// `p`, or when it is within the coarsest graph's outline of an obstacle (closer to
+    /// it than the clearance plus the outline's largest excess), the point straight out
+    /// from the nearest obstacle point just beyond that outline: `p` itself when the way
+    /// out is not clear.
+    fn lift(&self, p: Vec2) -> Vec2 {
+        // No outline stands farther off than a circle's of radius 0 or a ring's corner
+        // (a circle's grows with its radius: the nearest obstacle's own is taken).
+        let circle0 = crate::index::Shape::Circle {
+            center: p,
+            radius_nm: 0.0,
+        };
+        let corner = crate::index::Shape::Edge { a: p, b: p };
+        let first = level::outline_excess(self, &circle0).max(level::outline_excess(self, &corner));
+        let Some((near, band)) = self
+            .chart
+            .inner
+            .primitives
+            // A little more than the smallest outline's reach: circles up to ~20
+            // clearances across stand off more, and their own excess is taken.
+            .locate_within_distance([p.x, p.y], (1.05 * self.check + first).powi(2))
+            .filter(|q| self.chart.kept(q.obstacle))
+            .map(|q| (q.nearest(p), level::outline_excess(self, &q.shape)))
+            .min_by(|a, b| a.0.clearance_nm.total_cmp(&b.0.clearance_nm))
+        else {
+            return p;
+        };
+        let reach = self.check + band;
+        if near.clearance_nm >= reach {
+            return p;
+        }
+        let Some(out) = (p - near.point).normalized() else {
+            return p;
+        };
+        // Twice the excess out: past the outline's corners, so that every tangent edge
+        // from there clears the obstacle.
+        let lifted = near.point + out * (self.check + 2.0 * band);
+        if lifted.is_finite()
+            && self.clearance_below(lifted, reach) >= reach
+            && self.segment_clear(p, lifted)
+        {
+            lifted
+        } else {
+            p
+        }
+    }
+
+    /// [`Guide::path_with_stats`] past the checks of the ends and the straight segment.
+    fn path_between(
+        &self,
+        start: Vec2,
+        goal: Vec2,
+        mut stats: GuideStats,
+    ) -> (GuidePath, GuideStats) {
+        let unreachable = |reason: UnreachableReason| GuidePath::Unreachable { reason };
         if let Some((shapes, tolerance)) = self.chart.inner.coarse_shapes() {
             let lv = self
                 .coarse_level
@@ -682,31 +760,94 @@ impl<'a> Guide<'a> {
     /// A search of a long open corridor otherwise looks down each node's wedge to the
     /// far end: 115 000 instructions per expansion on a 300 Nm route past 3 000 circles.
     pub fn path_within_length(&self, start: Vec2, goal: Vec2, bound_nm: f64) -> Option<Vec<Vec2>> {
-        if self.invalid.is_some() || !start.is_finite() || !goal.is_finite() {
-            return None;
-        }
-        if self.clearance_below(start, self.check) < self.check
-            || self.clearance_below(goal, self.check) < self.check
-        {
+        if !self.ends_searchable(start, goal) {
             return None;
         }
         if self.segment_clear(start, goal) {
             return Some(vec![start, goal]);
         }
-        // As in `path_with_stats`, a chart with a coarse outline is searched on it first.
-        if let Some((shapes, tolerance)) = self.chart.inner.coarse_shapes() {
-            let lv = self
-                .coarse_level
-                .get_or_init(|| Level::build(self, shapes, 0, tolerance));
-            if let Some(points) = self.search(lv, start, goal, bound_nm, &mut GuideStats::default())
-            {
-                let points = self.smooth(points);
-                if crate::geometry::polyline_length_nm(&points) <= bound_nm {
-                    return Some(points);
+        self.lifted(start, goal, bound_nm, |s, g, b| {
+            // As in `path_with_stats`, a chart with a coarse outline is searched on it first.
+            if let Some((shapes, tolerance)) = self.chart.inner.coarse_shapes() {
+                let lv = self
+                    .coarse_level
+                    .get_or_init(|| Level::build(self, shapes, 0, tolerance));
+                if let Some(points) = self.search(lv, s, g, b, &mut GuideStats::default()) {
+                    let points = self.smooth(points);
+                    if crate::geometry::polyline_length_nm(&points) <= b {
+                        return Some(points);
+                    }
                 }
             }
+            self.within_length_at(0, s, g, b)
+        })
+    }
+
+    /// `search(start, goal, bound_nm)` from the ends lifted off the obstacles' outlines
+    /// ([`Guide::lift`]), with the legs to them and the bound less their lengths; from the
+    /// ends themselves when that finds nothing.
+    fn lifted(
+        &self,
+        start: Vec2,
+        goal: Vec2,
+        bound_nm: f64,
+        search: impl Fn(Vec2, Vec2, f64) -> Option<Vec<Vec2>>,
+    ) -> Option<Vec<Vec2>> {
+        let (s2, g2) = (self.lift(start), self.lift(goal));
+        if (s2, g2) != (start, goal) {
+            let legs = start.distance(s2) + goal.distance(g2);
+            if let Some(mut points) = search(s2, g2, bound_nm - legs) {
+                if s2 != start {
+                    points.insert(0, start);
+                }
+                if g2 != goal {
+                    points.push(goal);
+                }
+                return Some(points);
+            }
         }
-        let lv = self.levels[0].get_or_init(|| Level::build(self, self.shapes(), 0, 0.0));
+        search(start, goal, bound_nm)
+    }
+
+    /// [`Guide::path_within_length`], trying the finer graphs in turn when the coarsest
+    /// has no path that short: for a bound that a known safe route meets (a plan that
+    /// reached), where the coarsest graph's corners can close a gap the route went
+    /// through, and its answer (the way round) is then no shortest path at all. The
+    /// finer graphs are built only then.
+    pub fn path_within_length_refined(
+        &self,
+        start: Vec2,
+        goal: Vec2,
+        bound_nm: f64,
+    ) -> Option<Vec<Vec2>> {
+        self.path_within_length(start, goal, bound_nm).or_else(|| {
+            if !self.ends_searchable(start, goal) {
+                return None;
+            }
+            self.lifted(start, goal, bound_nm, |s, g, b| {
+                (1..LEVELS).find_map(|level| self.within_length_at(level, s, g, b))
+            })
+        })
+    }
+
+    /// A valid chart, and both ends finite and at the clearance: else no search answers.
+    fn ends_searchable(&self, start: Vec2, goal: Vec2) -> bool {
+        self.invalid.is_none()
+            && start.is_finite()
+            && goal.is_finite()
+            && self.clearance_below(start, self.check) >= self.check
+            && self.clearance_below(goal, self.check) >= self.check
+    }
+
+    /// The bounded search of [`Guide::path_within_length`] on the exact graph of `level`.
+    fn within_length_at(
+        &self,
+        level: usize,
+        start: Vec2,
+        goal: Vec2,
+        bound_nm: f64,
+    ) -> Option<Vec<Vec2>> {
+        let lv = self.levels[level].get_or_init(|| Level::build(self, self.shapes(), level, 0.0));
         let points = self.search(lv, start, goal, bound_nm, &mut GuideStats::default())?;
         let points = self.smooth(points);
         (crate::geometry::polyline_length_nm(&points) <= bound_nm).then_some(points)

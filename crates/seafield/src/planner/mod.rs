@@ -397,7 +397,9 @@ impl<'a> Planner<'a> {
         let k = usize::from(guides.levels.len() > 2);
         let (c, level) = &guides.levels[k];
         let at_safety = level.get_or_init(|| Guide::on(guides.chart.clone(), *c));
-        if let Some(p) = at_safety.path_within_length(s, g, bounds[1]) {
+        // The route itself is a safe path within this bound: the finer graphs are
+        // searched too when the coarsest has none (a gap its corners close).
+        if let Some(p) = at_safety.path_within_length_refined(s, g, bounds[1]) {
             return Some(p);
         }
         match guides.path_within(s, g, Prefer::Narrow).0 {
