@@ -111,3 +111,22 @@ fn a_turn_limited_ship_takes_a_bays_final_approach_from_within_landing_range() {
         assert!(turning <= most, "seed {seed}: {turning}°");
     }
 }
+
+#[test]
+fn a_turn_limited_ship_joining_a_local_guide_out_of_a_stall_does_not_turn_back_at_once() {
+    // Five routes of `bench --random 10000 --seed 1` (turn limits 23 to 77°/min) with one
+    // chattering step each where a stall's local guide took over: turning onto its path
+    // in full (the look-ahead was skipped on every guide for a turn-limited ship) left
+    // only a turn back (−38.6° twice, then +16.7°). The look-ahead now settles the turns
+    // onto a local guide too; the global guide's bends are still turned in full (above).
+    for (category, seed) in [
+        (Category::CircleField, 7_028_165_227_358_808_092),
+        (Category::CircleField, 17_477_391_288_931_755_164),
+        (Category::BendChannel, 14_222_651_705_281_637_445),
+        (Category::BendChannel, 1_243_813_981_103_644_046),
+        (Category::Channel, 2_140_388_415_271_762_085),
+    ] {
+        let (chatter, _, _) = turning_of(category, seed);
+        assert_eq!(chatter, 0, "{} #{seed}", category.name());
+    }
+}

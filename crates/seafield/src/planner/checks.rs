@@ -172,14 +172,18 @@ impl Steps<'_, '_> {
     /// limit), or straight on, that is admissible and does leave that step (a step of at
     /// most 5° leaves any); it is kept when none does: every step taken is still
     /// admissible, the look-ahead only chooses among them. Not for a turn-limited ship
-    /// following a guide.
+    /// following the global guide (a local one, out of a stall, is settled too).
     pub(super) fn settled(&self, found: Option<(f64, Vec2)>) -> Option<(f64, Vec2)> {
         let (course, to) = found?;
         let turn = turn_deg(self.course_deg, course);
-        // A turn-limited ship on a guide makes the turns its path asks for in full: the
-        // path's bends and passages are planned with the room to turn, and a smaller turn
-        // there can cost the bend (a channel bend at 14°/min was missed).
-        if self.planner.max_turn_deg.is_some() && matches!(self.mode, Mode::Guide { .. }) {
+        // A turn-limited ship on the global guide makes the turns its path asks for in
+        // full: the path's bends and passages are planned with the room to turn, and a
+        // smaller turn there can cost the bend (a channel bend at 14°/min was missed). A
+        // local guide's path out of a stall is joined from wherever the field left the
+        // ship: turning onto it in full overshot it (a reversal right after).
+        if self.planner.max_turn_deg.is_some()
+            && matches!(self.mode, Mode::Guide { leave: None, .. })
+        {
             return found;
         }
         if turn.abs() <= crate::metrics::CHATTER_TURN_DEG || self.calm_step_after(to, course, turn)
