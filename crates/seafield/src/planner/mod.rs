@@ -1116,7 +1116,7 @@ impl<'p, 'a> Steps<'p, 'a> {
             return;
         }
         self.approach = None;
-        if let GuidePath::Path(path) = pl.guide().path(self.position, pl.target) {
+        if let GuidePath::Path(path) = pl.escape_guide().path(self.position, pl.target) {
             self.mode = pl.guide_mode(path, None);
         }
     }
