@@ -242,6 +242,10 @@ struct Chain {
 
 impl rstar::RTreeObject for Chain {
     type Envelope = rstar::AABB<[f64; 2]>;
+    // In line in rstar's bulk load, which calls it at every comparison: without it the
+    // load of a 10⁶-vertex coast's 125 000 chains took 140–165 ms instead of 28–38 (the
+    // instance of the load and this method fell in different code-generation units).
+    #[inline]
     fn envelope(&self) -> Self::Envelope {
         rstar::AABB::from_corners([self.lo.x, self.lo.y], [self.hi.x, self.hi.y])
     }
