@@ -670,7 +670,7 @@ fn encounter_cases(n: u64, seed: u64, category: Option<EncounterCategory>) -> Ve
 
 /// Whether `path` holds a report of `seafield bench --json` (its `source` and `rows`).
 fn is_bench_json(path: &Path) -> bool {
-    fs::read(path)
+    seafield_io::read_input(path)
         .ok()
         .and_then(|b| serde_json::from_slice::<serde_json::Value>(&b).ok())
         .is_some_and(|v| v.get("source").is_some() && v.get("rows").is_some_and(|r| r.is_array()))

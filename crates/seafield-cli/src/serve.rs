@@ -51,7 +51,7 @@ pub(crate) struct ServeArgs {
 pub(crate) fn serve_command(args: &ServeArgs) -> Result<u8> {
     let (file, name, dir) = match &args.scenario {
         Some(p) => {
-            let bytes = std::fs::read(p).map_err(|error| {
+            let bytes = seafield_io::read_input(p).map_err(|error| {
                 ScenarioError::new(ScenarioErrorKind::Read { error }).with_path(p)
             })?;
             let file = parse_scenario_file_bytes(&bytes, Format::from_path(p))
@@ -70,13 +70,18 @@ pub(crate) fn serve_command(args: &ServeArgs) -> Result<u8> {
     paths.extend(args.charts.iter().cloned());
     let mut charts = Vec::new();
     for p in &paths {
-        let text = std::fs::read_to_string(p).map_err(|e| {
-            anyhow!(
-                "{}: cannot read: {}",
-                shown(p),
-                e.to_string().split(" (os error").next().unwrap_or_default()
-            )
-        })?;
+        let text = seafield_io::read_input(p)
+            .and_then(|b| {
+                String::from_utf8(b)
+                    .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, e))
+            })
+            .map_err(|e| {
+                anyhow!(
+                    "{}: cannot read: {}",
+                    shown(p),
+                    e.to_string().split(" (os error").next().unwrap_or_default()
+                )
+            })?;
         charts.push(ServedChart {
             name: shown(p),
             text,

@@ -327,3 +327,82 @@ fn plan_help_says_what_happens_to_links_devices_and_fifos() {
         assert!(r.stdout.contains(s), "plan --help lacks {s:?}");
     }
 }
+
+/// Runs `seafield ARGS` in `dir`; fails instead of waiting for ever.
+fn run_within_60_s(dir: &Path, args: &[&OsStr]) -> Run {
+    let mut child = Command::new(BIN)
+        .args(args)
+        .current_dir(dir)
+        .env_remove("RUST_BACKTRACE")
+        .env_remove("RUST_LIB_BACKTRACE")
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let start = Instant::now();
+    while child.try_wait().unwrap().is_none() {
+        if start.elapsed() > Duration::from_secs(60) {
+            let _ = child.kill();
+            let _ = child.wait();
+            panic!("seafield {args:?} still running after 60 s");
+        }
+        std::thread::sleep(Duration::from_millis(20));
+    }
+    let out = child.wait_with_output().unwrap();
+    Run {
+        code: out.status.code().expect("exited by a signal"),
+        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
+    }
+}
+
+#[test]
+fn an_input_that_is_no_regular_file_is_refused_at_once() {
+    // /dev/zero as the scenario was read for ever; a FIFO nobody writes was waited on.
+    let dir = tempfile::tempdir().unwrap();
+    let d = dir.path();
+    mkfifo(&d.join("pipe.toml"));
+    fs::write(d.join("open.toml"), GOOD).unwrap();
+    let os = |s: &str| OsStr::new(s).to_owned();
+    let cases: Vec<(Vec<std::ffi::OsString>, &str)> = vec![
+        (
+            vec![os("plan"), os("/dev/zero"), os("-o"), os("r.json")],
+            "seafield: /dev/zero: cannot read: not a regular file (a device, a pipe or a socket)",
+        ),
+        (
+            vec![os("plan"), os("pipe.toml"), os("-o"), os("r.json")],
+            "seafield: pipe.toml: cannot read: not a regular file (a device, a pipe or a socket)",
+        ),
+        (
+            vec![os("plan"), os("."), os("-o"), os("r.json")],
+            "seafield: .: cannot read: not a regular file (a folder)",
+        ),
+        (
+            vec![
+                os("check"),
+                os("--scenario"),
+                os("open.toml"),
+                d.join("pipe.toml").with_extension("gpx").into_os_string(),
+            ],
+            "",
+        ),
+    ];
+    mkfifo(&d.join("pipe.gpx"));
+    for (args, want) in cases {
+        let args: Vec<&OsStr> = args.iter().map(|a| a.as_os_str()).collect();
+        let r = run_within_60_s(d, &args);
+        assert_eq!(r.code, 2, "{args:?}: {}", r.stderr);
+        let line = assert_one_line(&r);
+        if want.is_empty() {
+            assert!(
+                line.ends_with(
+                    "pipe.gpx: cannot read: not a regular file (a device, a pipe or a socket)"
+                ),
+                "{line}"
+            );
+        } else {
+            assert_eq!(line, want);
+        }
+    }
+    assert!(!d.join("r.json").exists());
+}

@@ -226,7 +226,7 @@ pub fn read_chart(
     opts: &ChartOptions,
 ) -> Result<Chart, ChartError> {
     let file = path.display().to_string();
-    let text = std::fs::read(path).map_err(|e| ChartError::Read {
+    let text = crate::read_input(path).map_err(|e| ChartError::Read {
         file: file.clone(),
         message: crate::error::io_message(&e),
     })?;

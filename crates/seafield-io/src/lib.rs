@@ -99,6 +99,7 @@ pub mod chart;
 mod csv;
 mod error;
 pub mod export;
+mod input;
 mod output;
 mod planning;
 mod report;
@@ -114,6 +115,7 @@ pub use csv::{
     write_scenario_route_csv,
 };
 pub use error::{ScenarioError, ScenarioErrorKind};
+pub use input::{MAX_INPUT_BYTES, read_input};
 pub use output::{OutputError, check_writable, write_atomic, write_file_atomic};
 pub use planning::{Planned, plan_report};
 pub use report::{

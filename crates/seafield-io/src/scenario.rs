@@ -494,7 +494,7 @@ pub fn read_scenario_file_with(
     path: &Path,
     chart_margin_nm: Option<f64>,
 ) -> Result<ScenarioFile, ScenarioError> {
-    let bytes = std::fs::read(path)
+    let bytes = crate::read_input(path)
         .map_err(|error| ScenarioError::new(Kind::Read { error }).with_path(path))?;
     let mut file = parse_scenario_file_bytes(&bytes, Format::from_path(path))
         .map_err(|e| e.with_path(path))?;

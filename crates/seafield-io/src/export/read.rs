@@ -94,7 +94,7 @@ pub fn read_route(path: &Path) -> Result<RouteFile, RouteError> {
             "unknown route format: the name must end in .gpx, .rtz, .geojson (or .json) or .csv",
         ))
     })?;
-    let bytes = std::fs::read(path).map_err(|e| {
+    let bytes = crate::read_input(path).map_err(|e| {
         let text = e.to_string();
         let text = match text.rfind(" (os error ") {
             Some(i) => text[..i].to_owned(),
