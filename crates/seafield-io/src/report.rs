@@ -36,7 +36,9 @@ pub struct Report {
     pub escapes: usize,
     /// Where each escape started.
     pub escape_points: Vec<EscapePoint>,
-    /// Length of the global guide (shortest safe path), Nm, when one was computed.
+    /// Length of the global guide (shortest safe path), Nm, when one was computed; the
+    /// route's own when it reached and is shorter (a gap narrower than the guide's finest
+    /// graph: [`seafield::Planner::fill_guide`]).
     pub shortest_safe_length_nm: Option<f64>,
     /// (`path_length_nm` + distance left to the goal) / `shortest_safe_length_nm`, for a
     /// reached goal ([`seafield::metrics::length_ratio`]).

@@ -250,7 +250,7 @@ fn the_corridor_reference_length_is_the_whole_guides() {
 /// times longer: a start on an obstacle's safety boundary, inside the guide's outline
 /// there, from which the search found only the way round another obstacle (boundary
 /// starts); a gap the coarsest graph's corners closed, where a finer one passes (the
-/// offset gap).
+/// offset gap); one that no graph of the guide passes, where the route stands for it.
 #[test]
 fn the_reference_is_no_longer_than_a_route_that_reached() {
     let cases = [
@@ -258,6 +258,9 @@ fn the_reference_is_no_longer_than_a_route_that_reached() {
         (Category::BoundaryStart, 10083454875132762757),
         (Category::BoundaryStart, 3040283014769588364),
         (Category::OffsetGap, 184802176842946496),
+        // A gap within the finest graph's tolerance of twice the safety distance: the route
+        // itself is the shortest safe path known (the guide's way round was 6 times longer).
+        (Category::OffsetGap, 10694585903119360152),
     ];
     for (category, seed) in cases {
         let g = generate(category, seed);

@@ -338,21 +338,40 @@ impl<'a> Planner<'a> {
     /// it may be a little longer than the shortest (about 1 % round a big island), so the
     /// length ratio there is a little low. The exact search of a 10⁶-vertex coast took
     /// 17 s of a 21 s `seafield plan`.
+    ///
+    /// A route that reached and is shorter than the guide's path (a gap narrower than the
+    /// guide's finest graph can pass, within 2 × safety × (1 + 4e-5) or so, which the field
+    /// went through) is itself the shortest safe path known: it takes the guide's place,
+    /// so that the length ratio is never below 1 (it was down to 0.17).
     pub fn fill_guide(&self, plan: &mut Plan) {
-        if plan.guide.is_some() {
-            return;
-        }
         let g = self.target;
-        let corridor = plan.outcome.is_reached().then(|| {
-            let length = crate::metrics::length_to_goal_nm(&plan.points, g);
-            self.corridor_path(length)
-        });
-        let path = match corridor.flatten() {
-            Some(p) => GuidePath::Path(p),
-            None => self.shortest_safe_path(),
-        };
-        if let GuidePath::Path(p) = path {
-            plan.guide = Some(p);
+        let reached = plan.outcome.is_reached();
+        let route_nm = crate::metrics::length_to_goal_nm(&plan.points, g);
+        if plan.guide.is_none() {
+            let corridor = reached.then(|| self.corridor_path(route_nm)).flatten();
+            let path = match corridor {
+                Some(p) => GuidePath::Path(p),
+                None => self.shortest_safe_path(),
+            };
+            if let GuidePath::Path(p) = path {
+                plan.guide = Some(p);
+            }
+        }
+        let guide_nm = plan
+            .guide
+            .as_deref()
+            .map_or(f64::INFINITY, crate::geometry::polyline_length_nm);
+        if reached && route_nm < guide_nm {
+            let mut route: Vec<Vec2> = plan.points.iter().map(|p| p.position).collect();
+            let last = *route.last().expect("a reached plan has points");
+            // The leg to the goal's point itself (the route ends within the goal's radius)
+            // is checked: without it the route is no path from start to target.
+            if last != g && self.segment_safe(last, g) {
+                route.push(g);
+            }
+            if route.last() == Some(&g) {
+                plan.guide = Some(route);
+            }
         }
     }
 
