@@ -77,35 +77,13 @@ fn plan_to<S: AsRef<OsStr>>(dir: &Path, output: S) -> Run {
 
 /// As [`plan_to`], but fails instead of waiting for ever (a FIFO nobody reads).
 fn plan_to_within_60_s(dir: &Path, output: &Path) -> Run {
-    let mut child = Command::new(BIN)
-        .args([
-            OsStr::new("plan"),
-            OsStr::new("open.toml"),
-            OsStr::new("--output"),
-        ])
-        .arg(output)
-        .current_dir(dir)
-        .env_remove("RUST_BACKTRACE")
-        .env_remove("RUST_LIB_BACKTRACE")
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap();
-    let start = Instant::now();
-    while child.try_wait().unwrap().is_none() {
-        if start.elapsed() > Duration::from_secs(60) {
-            let _ = child.kill();
-            let _ = child.wait();
-            panic!("seafield still running after 60 s");
-        }
-        std::thread::sleep(Duration::from_millis(20));
-    }
-    let out = child.wait_with_output().unwrap();
-    Run {
-        code: out.status.code().expect("exited by a signal"),
-        stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
-        stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
-    }
+    let args = [
+        OsStr::new("plan"),
+        OsStr::new("open.toml"),
+        OsStr::new("--output"),
+        output.as_os_str(),
+    ];
+    run_within_60_s(dir, &args)
 }
 
 fn mkfifo(p: &Path) {
