@@ -575,7 +575,8 @@ fn plan_command(args: &PlanArgs) -> Result<u8> {
 
 // ---- Vessels and AIS: the summary's encounters line, the breach line, the AIS input ----
 
-/// Up to this many vessels, the summary names every one, dangerous or not.
+/// Up to this many vessels, the summary names every one, dangerous or not; beyond it, at
+/// most this many of the dangerous ones (those that came closest), the rest counted.
 const MAX_QUIET_ENCOUNTERS_NAMED: usize = 8;
 
 /// The summary's lines about other ships: the encounters, one word group per vessel
@@ -591,11 +592,20 @@ fn traffic_summary(encounters: &[ReportEncounter], ais: Option<&ais::AisAdded>) 
         let crowded = encounters.len() > MAX_QUIET_ENCOUNTERS_NAMED;
         let safe = seafield::traffic::colregs::Encounter::Safe.name();
         let quiet = |e: &&ReportEncounter| crowded && e.encounter == safe;
-        let mut words: Vec<String> = encounters
-            .iter()
-            .filter(|e| !quiet(e))
-            .map(ReportEncounter::summary)
-            .collect();
+        let mut named: Vec<&ReportEncounter> = encounters.iter().filter(|e| !quiet(e)).collect();
+        // 20 000 AIS targets at sea made 650 dangerous ones, a line of 37 000 characters:
+        // a crowded picture names the closest, in the order of the vessels.
+        let mut more = 0;
+        if crowded && named.len() > MAX_QUIET_ENCOUNTERS_NAMED {
+            more = named.len() - MAX_QUIET_ENCOUNTERS_NAMED;
+            named.sort_by(|a, b| a.dcpa_nm.total_cmp(&b.dcpa_nm));
+            named.truncate(MAX_QUIET_ENCOUNTERS_NAMED);
+            named.sort_by_key(|e| e.vessel);
+        }
+        let mut words: Vec<String> = named.into_iter().map(ReportEncounter::summary).collect();
+        if more > 0 {
+            words.push(format!("{more} more dangerous (in the report)"));
+        }
         let never = encounters.iter().filter(quiet).count();
         if never > 0 {
             words.push(format!("{never} more never dangerous"));

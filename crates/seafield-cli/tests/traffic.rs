@@ -553,3 +553,54 @@ fn a_crowded_picture_names_only_the_dangerous_vessels_in_the_summary() {
     assert!(line.starts_with("  encounters: #0 head-on"), "{line}");
     assert!(line.ends_with(", 12 more never dangerous"), "{line}");
 }
+
+#[test]
+fn a_crowded_picture_names_at_most_eight_dangerous_vessels_the_closest() {
+    // The head-on vessel and 29 crossing from starboard, each timed to meet the ship on
+    // its track (at (0, y) when it is there): many become dangerous.
+    let mut text = HEAD_ON.to_owned();
+    for k in 1..30 {
+        let y = 1.0 + 0.35 * k as f64;
+        text += &format!(
+            "[[vessels]]\nposition = [{y}, {y}]\ncourse = 270.0\nspeed = 12.0\nradius = 0.1\n"
+        );
+    }
+    let dir = tempfile::tempdir().unwrap();
+    write(dir.path(), "line.toml", &text);
+    let r = run_in(dir.path(), &["plan", "line.toml", "-o", "report.json"]);
+    let report = read_json(&dir.path().join("report.json"));
+    check_traffic(&r, &report, 30);
+    let encounters = report["encounters"].as_array().unwrap();
+    let mut dangerous: Vec<(f64, u64)> = encounters
+        .iter()
+        .filter(|e| e["encounter"] != "safe")
+        .map(|e| {
+            (
+                e["dcpa_nm"].as_f64().unwrap(),
+                e["vessel"].as_u64().unwrap(),
+            )
+        })
+        .collect();
+    assert!(dangerous.len() > 8, "{} dangerous", dangerous.len());
+    let line = r
+        .stdout
+        .lines()
+        .find(|l| l.starts_with("  encounters: "))
+        .expect("an encounters line");
+    let more = dangerous.len() - 8;
+    assert!(
+        line.contains(&format!(", {more} more dangerous (in the report), ")),
+        "{line}"
+    );
+    assert!(line.ends_with(" more never dangerous"), "{line}");
+    // The eight named are the closest, in the order of the vessels.
+    dangerous.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut closest: Vec<u64> = dangerous[..8].iter().map(|d| d.1).collect();
+    closest.sort_unstable();
+    let named: Vec<u64> = line
+        .split('#')
+        .skip(1)
+        .map(|w| w.split(' ').next().unwrap().parse().unwrap())
+        .collect();
+    assert_eq!(named, closest, "{line}");
+}
