@@ -423,20 +423,23 @@ impl Steps<'_, '_> {
                 _ => None,
             });
         }
+        // Every course weighed below is weighed from here against the same vessels.
+        let order = self.margin_order(movers);
         if let Some(a) = self.traffic.action {
-            if self.alteration_suits(a.course_deg, movers, &acting) {
+            if self.alteration_suits(a.course_deg, movers, &acting, &order) {
                 return Some(a.course_deg);
             }
         }
         let mut base = self.traffic.action.map_or(self.course_deg, |a| a.base_deg);
-        let (mut course, suits) = self.choose_alteration(base, movers, &acting);
+        let (mut course, suits) = self.choose_alteration(base, movers, &acting, &order);
         // None from the course first altered from suits any more: a second alteration,
         // from the course held now. Without it the least bad of the first ones is held,
         // which may be a course alongside the other ship at her speed (it keeps the
         // distance best) that never ends the encounter: a stand-on ship that turned 130°
         // to starboard onto a crossing ship's course ran beside her for 16 h.
         if !suits && self.traffic.action.is_some() {
-            let (again, again_suits) = self.choose_alteration(self.course_deg, movers, &acting);
+            let (again, again_suits) =
+                self.choose_alteration(self.course_deg, movers, &acting, &order);
             if again_suits {
                 (base, course) = (self.course_deg, again);
             }
@@ -448,53 +451,68 @@ impl Steps<'_, '_> {
         Some(course)
     }
 
+    /// A lower bound of vessel `k`'s term in [`Steps::alteration_margin_in`] from `from`,
+    /// whatever the course ([`manoeuvre::least_distance_bound_nm`] less what she needs).
+    fn margin_bound(&self, from: Vec2, movers: &[Mover], k: usize) -> f64 {
+        let pl = self.planner;
+        let horizon_s = pl.scenario.colregs.horizon_s;
+        manoeuvre::least_distance_bound_nm(from, &pl.motion(), &movers[k], horizon_s)
+            - self.clear_nm(k)
+    }
+
+    /// What vessel `k` needs in [`Steps::alteration_margin_in`], Nm.
+    fn clear_nm(&self, k: usize) -> f64 {
+        let pl = self.planner;
+        (pl.safety_nm() + pl.vessels[k].radius_nm) * (1.0 + pl.options.traffic.clear_margin)
+    }
+
+    /// The vessels from here by their [`Steps::margin_bound`], lowest first: one list for
+    /// the many courses that [`Steps::choose_alteration`] weighs from the same point.
+    fn margin_order(&self, movers: &[Mover]) -> Vec<(f64, usize)> {
+        let mut order: Vec<(f64, usize)> = (0..self.planner.vessels.len())
+            .map(|k| (self.margin_bound(self.position, movers, k), k))
+            .collect();
+        order.sort_by(|a, b| a.0.total_cmp(&b.0).then(a.1.cmp(&b.1)));
+        order
+    }
+
     /// The least distance within the horizon, over the closing vessels, of own ship turning
     /// from here onto `course_deg` (at her largest rate, step by step, when she has a
     /// limit) and holding it, minus what each needs (`1 + clear_margin` times the required
     /// distance): ≥ 0 when every one passes clear. Within the horizon, not at the CPA: a
     /// course that only slows the closing (shadowing the other ship) is no way out.
-    fn alteration_margin(&self, course_deg: f64, movers: &[Mover]) -> f64 {
-        self.margin_from(self.position, self.course_deg, course_deg, movers)
-    }
-
-    /// [`Steps::alteration_margin`] for own ship at `from` on `from_course_deg` now, the
-    /// movers' positions at t = 0 being theirs at that moment.
-    fn margin_from(
+    ///
+    /// The vessels are taken in the order of their bounds ([`Steps::margin_order`]), and
+    /// only while a bound is below the worst margin so far: the rest cannot lower it (most
+    /// of a crowded AIS picture is far away). The same value as over every vessel; with
+    /// the bounds computed for every vessel at each course an alteration weighs, 20 000
+    /// vessels took 57 s of a plan.
+    fn alteration_margin_in(
         &self,
-        from: Vec2,
-        from_course_deg: f64,
         course_deg: f64,
         movers: &[Mover],
+        order: &[(f64, usize)],
     ) -> f64 {
         let pl = self.planner;
-        let s = pl.scenario;
         let motion = pl.motion();
-        let horizon_s = s.colregs.horizon_s;
-        let clear = |k: usize| {
-            (pl.safety_nm() + pl.vessels[k].radius_nm) * (1.0 + pl.options.traffic.clear_margin)
-        };
-        let bound = |k: usize| {
-            manoeuvre::least_distance_bound_nm(from, &motion, &movers[k], horizon_s) - clear(k)
-        };
-        let margin = |k: usize| {
-            manoeuvre::least_distance_nm(
-                from,
-                from_course_deg,
-                course_deg,
-                &motion,
-                &movers[k],
-                horizon_s,
-            )
-            .map(|least| least - clear(k))
-        };
-        // Only the vessels whose bound is below the worst margin so far: the others
-        // cannot lower it (most of a crowded AIS picture is far away).
+        let horizon_s = pl.scenario.colregs.horizon_s;
         let mut worst = f64::INFINITY;
-        for k in 0..pl.vessels.len() {
-            if bound(k) < worst {
-                if let Some(m) = margin(k) {
-                    worst = worst.min(m);
+        for &(bound, k) in order {
+            // Not below (a NaN bound, last in the order, neither): none after it is.
+            if bound < worst {
+                let least = manoeuvre::least_distance_nm(
+                    self.position,
+                    self.course_deg,
+                    course_deg,
+                    &motion,
+                    &movers[k],
+                    horizon_s,
+                );
+                if let Some(least) = least {
+                    worst = worst.min(least - self.clear_nm(k));
                 }
+            } else {
+                break;
             }
         }
         worst
@@ -544,14 +562,20 @@ impl Steps<'_, '_> {
     /// The closest approach to each ship acted for must also come within the horizon, at a
     /// relative speed of at least [`TrafficParams::resolving_speed`]: a course that runs
     /// alongside the other ship keeps the distance but never ends the encounter.
-    fn alteration_suits(&self, course_deg: f64, movers: &[Mover], acting: &[usize]) -> bool {
+    fn alteration_suits(
+        &self,
+        course_deg: f64,
+        movers: &[Mover],
+        acting: &[usize],
+        order: &[(f64, usize)],
+    ) -> bool {
         let s = self.planner.scenario;
         let own = Mover::from_course(self.position, course_deg, s.ship.speed_kn);
         let resolving = self.planner.options.traffic.resolving_speed * s.ship.speed_kn;
         acting.iter().all(|&k| {
             let c = cpa(&own, &movers[k]);
             c.tcpa_s < s.colregs.horizon_s && c.relative_speed_kn >= resolving
-        }) && self.alteration_margin(course_deg, movers) >= 0.0
+        }) && self.alteration_margin_in(course_deg, movers, order) >= 0.0
             && !self.crosses_ahead_of_any(course_deg, movers, acting)
             && self.run_is_clear(course_deg)
     }
@@ -596,7 +620,13 @@ impl Steps<'_, '_> {
     /// they allow, that suits every vessel ([`Steps::alteration_suits`]); when none does,
     /// the one that keeps the largest margin (safety before the rules), with a clear run
     /// preferred. True with the course when it suits.
-    fn choose_alteration(&self, base_deg: f64, movers: &[Mover], acting: &[usize]) -> (f64, bool) {
+    fn choose_alteration(
+        &self,
+        base_deg: f64,
+        movers: &[Mover],
+        acting: &[usize],
+        order: &[(f64, usize)],
+    ) -> (f64, bool) {
         let pl = self.planner;
         let tp = pl.options.traffic;
         let cfg = &pl.scenario.colregs;
@@ -627,10 +657,11 @@ impl Steps<'_, '_> {
             while d <= tp.max_alteration_deg + 1e-9 {
                 for &sign in *signs {
                     let c = normalize_course_deg(base_deg + sign * d);
-                    if self.alteration_suits(c, movers, acting) {
+                    if self.alteration_suits(c, movers, acting, order) {
                         return (c, true);
                     }
-                    let key = (self.run_is_clear(c), self.alteration_margin(c, movers), c);
+                    let margin = self.alteration_margin_in(c, movers, order);
+                    let key = (self.run_is_clear(c), margin, c);
                     if best.is_none_or(|b| (key.0, key.1) > (b.0, b.1)) {
                         best = Some(key);
                     }
