@@ -362,6 +362,18 @@ fn validate_colregs(c: &crate::traffic::colregs::ColregsConfig) -> Result<(), Va
     Ok(())
 }
 
+/// An error when a ship's speed is above [`MAX_VESSEL_SPEED_KN`].
+fn speed_at_most(field: &str, speed_kn: f64) -> Result<(), ValidationError> {
+    if speed_kn > MAX_VESSEL_SPEED_KN {
+        return Err(bad(
+            field,
+            fmt_num(speed_kn),
+            format!("must be at most {MAX_VESSEL_SPEED_KN} kn"),
+        ));
+    }
+    Ok(())
+}
+
 fn positive(field: &str, v: f64) -> Result<(), ValidationError> {
     finite(field, v)?;
     if v > 0.0 {
@@ -427,13 +439,7 @@ impl Scenario {
         finite_point("ship.position", s.position)?;
         finite("ship.course", s.course_deg)?;
         positive("ship.speed", s.speed_kn)?;
-        if s.speed_kn > MAX_VESSEL_SPEED_KN {
-            return Err(bad(
-                "ship.speed",
-                fmt_num(s.speed_kn),
-                format!("must be at most {MAX_VESSEL_SPEED_KN} kn"),
-            ));
-        }
+        speed_at_most("ship.speed", s.speed_kn)?;
         if let Some(r) = s.max_turn_rate_deg_per_min {
             positive("ship.max_turn_rate", r)?;
         }
@@ -449,13 +455,7 @@ impl Scenario {
             finite(&format!("vessels[{i}].course"), v.course_deg)?;
             non_negative(&format!("vessels[{i}].speed"), v.speed_kn)?;
             distance(&format!("vessels[{i}].radius"), v.radius_nm)?;
-            if v.speed_kn > MAX_VESSEL_SPEED_KN {
-                return Err(bad(
-                    format!("vessels[{i}].speed"),
-                    fmt_num(v.speed_kn),
-                    format!("must be at most {MAX_VESSEL_SPEED_KN} kn"),
-                ));
-            }
+            speed_at_most(&format!("vessels[{i}].speed"), v.speed_kn)?;
         }
         validate_colregs(&self.colregs)?;
         let safety = self.planner.safety_distance_nm;
