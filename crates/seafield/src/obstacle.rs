@@ -251,11 +251,6 @@ impl rstar::RTreeObject for Chain {
     }
 }
 
-/// True when the closed boxes `lo..hi` and `lo2..hi2` share a point.
-fn boxes_meet(lo: Vec2, hi: Vec2, lo2: Vec2, hi2: Vec2) -> bool {
-    lo.x <= hi2.x && lo2.x <= hi.x && lo.y <= hi2.y && lo2.y <= hi.y
-}
-
 /// The first two edges, among the rings (`closed[r]`) or open polylines (`!closed[r]`) of
 /// `parts`, that share a point, as `(part, edge)` pairs (edge `k` starts at point `k`),
 /// the lower one first; edges next to each other in one part (sharing a point) are not
@@ -333,7 +328,7 @@ pub(crate) fn first_crossing(
                     Vec2::new(a.x.min(b.x), a.y.min(b.y)),
                     Vec2::new(a.x.max(b.x), a.y.max(b.y)),
                 );
-                if boxes_meet(lo, hi, c.lo, c.hi) {
+                if crate::geometry::boxes_meet(lo, hi, c.lo, c.hi) {
                     theirs.push((l, a, b, lo, hi));
                 }
             }
@@ -343,12 +338,14 @@ pub(crate) fn first_crossing(
                     Vec2::new(a.x.min(b.x), a.y.min(b.y)),
                     Vec2::new(a.x.max(b.x), a.y.max(b.y)),
                 );
-                if !boxes_meet(lo, hi, d.lo, d.hi) {
+                if !crate::geometry::boxes_meet(lo, hi, d.lo, d.hi) {
                     continue;
                 }
                 for &(l, fa, fb, flo, fhi) in &theirs {
                     // Each pair once, the lower edge first; in one chain, later edges only.
-                    if (s == r && (l <= k || adjacent(r, k, l))) || !boxes_meet(lo, hi, flo, fhi) {
+                    if (s == r && (l <= k || adjacent(r, k, l)))
+                        || !crate::geometry::boxes_meet(lo, hi, flo, fhi)
+                    {
                         continue;
                     }
                     let pair = ((r, k), (s, l));

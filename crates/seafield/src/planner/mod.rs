@@ -218,7 +218,7 @@ impl<'a> Planner<'a> {
             // `primitives_near` found), as the polylines they form. Fewer obstacles than
             // the chart, so the local guide's "unreachable" still means none among all.
             let lines = |points: &[Vec2], closed: bool| {
-                runs_near(points, closed, lo, hi)
+                crate::geometry::runs_near(points, closed, lo, hi)
                     .into_iter()
                     .map(|c| Obstacle::Line(Polyline::new(c)))
             };
@@ -538,52 +538,6 @@ impl<'a> Planner<'a> {
     fn safety_nm(&self) -> f64 {
         self.scenario.planner.safety_distance_nm
     }
-}
-
-/// The runs of consecutive edges of `points` (a ring when `closed`, else an open
-/// polyline) whose boxes meet the box `lo`–`hi` (as an R-tree's envelope query finds
-/// them), each as its points, in the order of the edges; a ring whose every edge meets the
-/// box comes back to its first point. A scan of the points: a coast of 10⁶ vertices costs
-/// a few milliseconds, where joining the edges found by the tree took a hash map of them.
-fn runs_near(points: &[Vec2], closed: bool, lo: Vec2, hi: Vec2) -> Vec<Vec<Vec2>> {
-    let n = points.len();
-    let edges = if closed { n } else { n.saturating_sub(1) };
-    let edge = |k: usize| (points[k], points[if k + 1 == n { 0 } else { k + 1 }]);
-    let meets = |k: usize| {
-        let (a, b) = edge(k);
-        a.x.min(b.x) <= hi.x && a.x.max(b.x) >= lo.x && a.y.min(b.y) <= hi.y && a.y.max(b.y) >= lo.y
-    };
-    let inside: Vec<bool> = (0..edges).map(meets).collect();
-    if closed && edges > 0 && inside.iter().all(|&m| m) {
-        let mut ring = points.to_vec();
-        ring.push(points[0]);
-        return vec![ring];
-    }
-    // A ring is walked from an edge that does not meet the box, so that no run is cut
-    // where the ring closes.
-    let first = if closed {
-        inside.iter().position(|&m| !m).unwrap_or(0)
-    } else {
-        0
-    };
-    let mut out = Vec::new();
-    let mut run: Vec<Vec2> = Vec::new();
-    for j in 0..edges {
-        let k = (first + j) % edges;
-        if inside[k] {
-            let (a, b) = edge(k);
-            if run.is_empty() {
-                run.push(a);
-            }
-            run.push(b);
-        } else if !run.is_empty() {
-            out.push(std::mem::take(&mut run));
-        }
-    }
-    if !run.is_empty() {
-        out.push(run);
-    }
-    out
 }
 
 /// Which guide level a path should come from.
@@ -1244,50 +1198,6 @@ mod tests {
             vessels: vec![],
             colregs: Default::default(),
             planner: PlannerConfig::default(),
-        }
-    }
-
-    proptest::proptest! {
-        /// The runs cover exactly the edges whose boxes meet the box (an R-tree of the
-        /// edges finds the same), each edge once, in runs of consecutive edges.
-        #[test]
-        fn runs_near_are_the_edges_an_envelope_query_finds(
-            pts in proptest::collection::vec((-10.0..10.0f64, -10.0..10.0f64), 2..40),
-            closed: bool,
-            (cx, cy, r) in (-10.0..10.0f64, -10.0..10.0f64, 0.0..12.0f64),
-        ) {
-            use rstar::{AABB, RTree, RTreeObject};
-            let points: Vec<Vec2> = pts.iter().map(|&(x, y)| Vec2::new(x, y)).collect();
-            let n = points.len();
-            let edges = if closed { n } else { n - 1 };
-            let edge = |k: usize| (points[k], points[(k + 1) % n]);
-            struct E(Vec2, Vec2);
-            impl RTreeObject for E {
-                type Envelope = AABB<[f64; 2]>;
-                fn envelope(&self) -> Self::Envelope {
-                    AABB::from_corners([self.0.x, self.0.y], [self.1.x, self.1.y])
-                }
-            }
-            let tree = RTree::bulk_load((0..edges).map(|k| E(edge(k).0, edge(k).1)).collect());
-            let env = AABB::from_corners([cx - r, cy - r], [cx + r, cy + r]);
-            let mut want: Vec<(Vec2, Vec2)> =
-                tree.locate_in_envelope_intersecting(&env).map(|e| (e.0, e.1)).collect();
-            let (lo, hi) = (Vec2::new(cx - r, cy - r), Vec2::new(cx + r, cy + r));
-            let runs = runs_near(&points, closed, lo, hi);
-            let mut got: Vec<(Vec2, Vec2)> =
-                runs.iter().flat_map(|run| run.windows(2).map(|w| (w[0], w[1]))).collect();
-            let key = |e: &(Vec2, Vec2)| (e.0.x, e.0.y, e.1.x, e.1.y);
-            want.sort_by(|a, b| key(a).partial_cmp(&key(b)).unwrap());
-            got.sort_by(|a, b| key(a).partial_cmp(&key(b)).unwrap());
-            proptest::prop_assert_eq!(&got, &want);
-            // Runs are separated by an edge that does not meet the box: no two runs join.
-            if runs.len() > 1 {
-                for (i, a) in runs.iter().enumerate() {
-                    for b in &runs[i + 1..] {
-                        proptest::prop_assert!(a.last() != b.first() && a.first() != b.last());
-                    }
-                }
-            }
         }
     }
 
