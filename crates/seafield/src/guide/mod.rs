@@ -545,6 +545,18 @@ pub(super) const UNSEEN: u64 = u64::MAX;
 pub(super) const START: u32 = 0;
 pub(super) const GOAL: u32 = 1;
 
+/// `points`, a path from the lifted ends `s2` to `g2` ([`Guide::lift`]), with the legs
+/// from `start` and to `goal` where they were lifted.
+fn with_legs(start: Vec2, goal: Vec2, s2: Vec2, g2: Vec2, mut points: Vec<Vec2>) -> Vec<Vec2> {
+    if s2 != start {
+        points.insert(0, start);
+    }
+    if g2 != goal {
+        points.push(goal);
+    }
+    points
+}
+
 pub(super) fn check_clearance(c: f64) -> f64 {
     if c > 0.0 { c } else { MIN_CLEARANCE }
 }
@@ -643,13 +655,8 @@ impl<'a> Guide<'a> {
         let (s2, g2) = (self.lift(start), self.lift(goal));
         if (s2, g2) != (start, goal) {
             let (lifted, lifted_stats) = self.path_between(s2, g2, stats);
-            if let GuidePath::Path(mut points) = lifted {
-                if s2 != start {
-                    points.insert(0, start);
-                }
-                if g2 != goal {
-                    points.push(goal);
-                }
+            if let GuidePath::Path(points) = lifted {
+                let points = with_legs(start, goal, s2, g2, points);
                 return (GuidePath::Path(points), lifted_stats);
             }
             stats = lifted_stats;
@@ -796,14 +803,8 @@ impl<'a> Guide<'a> {
         let (s2, g2) = (self.lift(start), self.lift(goal));
         if (s2, g2) != (start, goal) {
             let legs = start.distance(s2) + goal.distance(g2);
-            if let Some(mut points) = search(s2, g2, bound_nm - legs) {
-                if s2 != start {
-                    points.insert(0, start);
-                }
-                if g2 != goal {
-                    points.push(goal);
-                }
-                return Some(points);
+            if let Some(points) = search(s2, g2, bound_nm - legs) {
+                return Some(with_legs(start, goal, s2, g2, points));
             }
         }
         search(start, goal, bound_nm)
