@@ -95,11 +95,7 @@ pub fn read_route(path: &Path) -> Result<RouteFile, RouteError> {
         ))
     })?;
     let bytes = crate::read_input(path).map_err(|e| {
-        let text = e.to_string();
-        let text = match text.rfind(" (os error ") {
-            Some(i) => text[..i].to_owned(),
-            None => text,
-        };
+        let text = crate::error::io_message(&e);
         at(RouteError::new("", format!("cannot read: {text}")))
     })?;
     let bytes = bytes.strip_prefix(b"\xEF\xBB\xBF").unwrap_or(&bytes);
