@@ -369,10 +369,11 @@ fn rippled_island(n: usize) -> Obstacle {
 }
 
 #[test]
-fn following_the_guide_round_a_large_island_searches_its_coarse_outline_first() {
+fn following_the_guide_round_a_large_island_keeps_its_reference_within_one_percent() {
     // 4 000 edges: above the local_whole_edges of the defaults, so the start-to-goal guide
-    // is searched on the coarse outline first (exactly safe, a little longer); the exact
-    // graph of a 10⁶-vertex coast took 40 s.
+    // is searched on the coarse outline first (exactly safe, a little longer; the exact
+    // graph of a 10⁶-vertex coast took 40 s). What is checked is what that may cost: the
+    // route still safe and the reference within 1 % of the exact guide's, not the time.
     let island = rippled_island(4000);
     let mut s = common::scenario(v(0.0, 0.0), v(0.0, 20.0), vec![island]);
     s.planner.follow_guide = true;
