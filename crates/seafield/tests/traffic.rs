@@ -294,6 +294,24 @@ fn a_ship_run_down_in_a_channel_is_reported_not_hidden() {
 }
 
 #[test]
+fn a_breach_a_vessel_forces_keeps_the_room_to_turn_from_the_obstacles() {
+    // A turn-limited ship (11 deg/min, 6.2 kn) stands on for an 18.5 kn ship crossing from
+    // port, an islet to the north: no step keeps the distance from the other ship at the
+    // end. The steps that keep the most were once taken whether or not they left room to
+    // turn from the islet, and the ship ended against it, stuck, once the other had
+    // passed (bench --encounters 5000 --seed 2). The breach is said; the goal is reached.
+    let s = generated("three-ship+obstacles", 5282706099396986941);
+    let p = plan(&s).expect("valid");
+    assert!(p.outcome.is_reached(), "not reached: {:?}", p.outcome);
+    assert!(
+        p.vessel_breaches.iter().all(|b| b.vessel == 2),
+        "{:?}",
+        p.vessel_breaches
+    );
+    assert!(common::route_clearance(&p.points, &s.obstacles) >= 1.0 - 1e-9);
+}
+
+#[test]
 fn a_goal_covered_by_a_vessel_at_anchor_is_unreachable_at_once() {
     let anchored = Vessel {
         position: Vec2::new(0.0, 15.8),

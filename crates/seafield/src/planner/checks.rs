@@ -37,6 +37,12 @@ impl Steps<'_, '_> {
 
     /// When no step keeps the safety distance from every vessel: the step within the turn
     /// limit, clear of the static obstacles, that keeps the largest distance from them.
+    ///
+    /// Of those, only steps into a state that keeps the turn-rate invariant against the
+    /// static obstacles count while there is any: a vessel may make the distance from it
+    /// impossible to keep, but the obstacles' never is, and a step out of the invariant
+    /// to gain a little on a vessel left a turn-limited ship against a coast, stuck, once
+    /// the vessel had passed.
     pub(super) fn least_bad_step(&self) -> Option<(f64, Vec2)> {
         let pl = self.planner;
         let (lo, hi) = match pl.max_turn_deg {
@@ -45,20 +51,24 @@ impl Steps<'_, '_> {
         };
         let dt = pl.scenario.planner.time_step_s;
         let n = 72;
-        let mut best: Option<(f64, f64, Vec2)> = None;
-        for i in 0..=n {
-            let off = lo + (hi - lo) * i as f64 / n as f64;
+        // (invariant kept, clearance from the vessels, course, end)
+        let mut best: Option<(bool, f64, f64, Vec2)> = None;
+        let offsets = (0..=n)
+            .map(|i| lo + (hi - lo) * i as f64 / n as f64)
+            .chain([0.0]);
+        for off in offsets {
             let c = normalize_course_deg(self.course_deg + off);
             let to = self.position + course_to_unit(c) * pl.step_nm;
             if !self.static_step_safe(to) {
                 continue;
             }
+            let kept = pl.state_safe(to, c);
             let clear = self.vessels_clear(to, dt);
-            if best.is_none_or(|b| clear > b.0) {
-                best = Some((clear, c, to));
+            if best.is_none_or(|b| (kept, clear) > (b.0, b.1)) {
+                best = Some((kept, clear, c, to));
             }
         }
-        best.map(|(_, c, to)| (c, to))
+        best.map(|(_, _, c, to)| (c, to))
     }
 
     /// The least clearance from the close vessels of a step to `b` of `dt_s` seconds, Nm
