@@ -17,8 +17,8 @@ use anyhow::{Result, anyhow, bail};
 use seafield::metrics::RouteMetrics;
 use seafield::{FramedScenario, Plan, Scenario};
 use seafield_io::ScenarioFile;
+use seafield_io::Staged;
 use seafield_io::export::{ExportRoute, route_legs, write_geojson, write_gpx, write_rtz};
-use seafield_io::write_atomic;
 
 use crate::shown;
 
@@ -92,12 +92,14 @@ impl Exports {
         v
     }
 
-    /// Simplifies the plan to legs and writes every export; returns the summary's line.
+    /// Simplifies the plan to legs and stages every export (put in place with the
+    /// command's other outputs); returns the summary's line.
     ///
     /// # Errors
     /// A file that cannot be written, or a route that cannot be (fewer than 2 points).
-    pub(crate) fn write(
+    pub(crate) fn stage(
         &self,
+        staged: &mut Staged,
         scenario_path: &Path,
         scenario: &Scenario,
         framed: &FramedScenario,
@@ -135,18 +137,23 @@ impl Exports {
         }
         if let Some(p) = &self.geojson {
             let r = &route;
-            write_atomic(p, |w| write_geojson(w, r).map_err(Into::into))
+            staged
+                .stage(p, |w| write_geojson(w, r).map_err(Into::into))
                 .map_err(|e| anyhow!("{e}"))?;
         }
         if let Some(p) = &self.gpx {
             let r = &route;
-            write_atomic(p, |w| write_gpx(w, r).map_err(Into::into)).map_err(|e| anyhow!("{e}"))?;
+            staged
+                .stage(p, |w| write_gpx(w, r).map_err(Into::into))
+                .map_err(|e| anyhow!("{e}"))?;
         }
         if let Some(p) = &self.rtz {
             // RTZ's routeName is the file's own name, as ECDIS expect.
             route.name = stem(p);
             let r = &route;
-            write_atomic(p, |w| write_rtz(w, r).map_err(Into::into)).map_err(|e| anyhow!("{e}"))?;
+            staged
+                .stage(p, |w| write_rtz(w, r).map_err(Into::into))
+                .map_err(|e| anyhow!("{e}"))?;
         }
         let least = found
             .clearances

@@ -21,7 +21,7 @@ use clap::{Args, Parser, Subcommand};
 use seafield::metrics::RouteMetrics;
 use seafield::{FramedScenario, Plan, Scenario};
 use seafield_io::{
-    Planned, ReportEncounter, check_writable, plan_report, read_scenario_file_with, write_atomic,
+    Planned, ReportEncounter, Staged, check_writable, plan_report, read_scenario_file_with,
     write_report, write_scenario_route_csv,
 };
 
@@ -511,10 +511,13 @@ fn plan_command(args: &PlanArgs) -> Result<u8> {
         metrics,
         report,
     } = plan_report(&scenario, framed.as_ref()).map_err(|e| anyhow!("{file}: {e}"))?;
-    write_atomic(&args.output, |w| write_report(w, &report))?;
+    // Every output is made before any is put in place: one that cannot be made (a full
+    // disk) leaves all the user's files as they were.
+    let mut staged = Staged::new();
+    staged.stage(&args.output, |w| write_report(w, &report))?;
     if let Some(p) = &args.csv {
         let frame = framed.as_ref().map(|f| &f.frame);
-        write_atomic(p, |w| {
+        staged.stage(p, |w| {
             write_scenario_route_csv(w, &plan.points, &scenario, frame)
         })?;
     }
@@ -525,16 +528,21 @@ fn plan_command(args: &PlanArgs) -> Result<u8> {
                 .map(|s| s.to_string_lossy().into_owned())
         });
         let frame = framed.as_ref().map(|f| f.frame);
-        plot::write_plot(p, format, &scenario, &plan, args.field, title, frame)?;
+        let bytes = plot::render_plot(p, format, &scenario, &plan, args.field, title, frame)?;
+        staged.stage_bytes(p, &bytes)?;
     }
     if let Some(p) = &args.animate {
-        plot::write_animation(p, &scenario, &args.scenario, &plan, args.field)?;
+        let bytes = plot::render_animation(p, &scenario, &args.scenario, &plan, args.field)?;
+        staged.stage_bytes(p, &bytes)?;
     }
-    // Export: the legs are made and checked here, then every file written.
+    // Export: the legs are made and checked here, then every file staged.
     let legs_line = match (&exports, &framed) {
-        (Some(e), Some(f)) => e.write(&args.scenario, &scenario, f, &plan, &metrics)?,
+        (Some(e), Some(f)) => {
+            e.stage(&mut staged, &args.scenario, &scenario, f, &plan, &metrics)?
+        }
         _ => String::new(),
     };
+    staged.commit()?;
 
     // The summary is for people; a closed stdout (`| head`) is not an error.
     let mut text = summary(&file, &scenario, framed.as_ref(), &plan, &metrics, &outputs);

@@ -35,8 +35,8 @@ impl PlotFormat {
     }
 }
 
-/// Draws the plan and writes the figure to `path` (replacing a file only once complete).
-pub fn write_plot(
+/// Draws the plan: the figure's file content for `path` (named in errors).
+pub fn render_plot(
     path: &Path,
     format: PlotFormat,
     scenario: &Scenario,
@@ -44,7 +44,7 @@ pub fn write_plot(
     field: bool,
     title: Option<String>,
     frame: Option<seafield::Frame>,
-) -> Result<()> {
+) -> Result<Vec<u8>> {
     let opts = backend::PlotOptions {
         field,
         title,
@@ -57,8 +57,7 @@ pub fn write_plot(
         PlotFormat::Png => backend::render_png(scenario, plan, &opts),
     }
     .with_context(|| format!("{shown}: cannot draw the plot"))?;
-    seafield_io::write_file_atomic(path, &bytes)?;
-    Ok(())
+    Ok(bytes)
 }
 
 /// Checks that the animation's file name ends in `.svg` (any case): it is always an SVG.
@@ -69,16 +68,16 @@ pub fn check_animation_path(path: &Path) -> Result<(), String> {
     }
 }
 
-/// Draws the animated figure of the voyage and writes it to `path` (replacing a file only
-/// once complete). The title is the scenario's name, else the scenario file's stem, as the
+/// Draws the animated figure of the voyage: the file content for `path` (named in errors).
+/// The title is the scenario's name, else the scenario file's stem, as the
 /// plot's.
-pub fn write_animation(
+pub fn render_animation(
     path: &Path,
     scenario: &Scenario,
     scenario_file: &Path,
     plan: &Plan,
     field: bool,
-) -> Result<()> {
+) -> Result<Vec<u8>> {
     let title = scenario.name.clone().or_else(|| {
         scenario_file
             .file_stem()
@@ -91,6 +90,5 @@ pub fn write_animation(
     };
     let svg = backend::render_animated_svg(scenario, plan, &opts)
         .with_context(|| format!("{}: cannot draw the animation", path.display()))?;
-    seafield_io::write_file_atomic(path, svg.as_bytes())?;
-    Ok(())
+    Ok(svg.into_bytes())
 }

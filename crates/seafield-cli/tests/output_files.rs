@@ -177,6 +177,48 @@ fn a_full_device_is_a_one_line_error_and_exit_2() {
 }
 
 #[test]
+fn when_one_output_cannot_be_written_the_others_are_left_as_they_were() {
+    // The report and the plot can be made, the CSV goes to a full device: none of the
+    // user's files is replaced (they once were, one after the other, up to the failure).
+    let dir = scenario_dir();
+    let full = char_device(dir.path(), "full", 7);
+    fs::write(dir.path().join("r.json"), "last week's report").unwrap();
+    fs::write(dir.path().join("r.svg"), "last week's plot").unwrap();
+    let r = run_in(
+        dir.path(),
+        &[
+            OsStr::new("plan"),
+            OsStr::new("open.toml"),
+            OsStr::new("--output"),
+            OsStr::new("r.json"),
+            OsStr::new("--plot"),
+            OsStr::new("r.svg"),
+            OsStr::new("--csv"),
+            full.as_os_str(),
+        ],
+    );
+    assert_eq!(r.code, 2, "stderr: {}", r.stderr);
+    assert_eq!(
+        assert_one_line(&r),
+        format!(
+            "seafield: {}: cannot write: No space left on device",
+            full.display()
+        )
+    );
+    assert_eq!(
+        fs::read_to_string(dir.path().join("r.json")).unwrap(),
+        "last week's report"
+    );
+    assert_eq!(
+        fs::read_to_string(dir.path().join("r.svg")).unwrap(),
+        "last week's plot"
+    );
+    let mut left = entries(dir.path());
+    left.retain(|n| n != "full");
+    assert_eq!(left, ["open.toml", "r.json", "r.svg"]);
+}
+
+#[test]
 fn a_dangling_link_creates_the_file_it_points_to_and_stays_a_link() {
     let dir = scenario_dir();
     fs::create_dir(dir.path().join("links")).unwrap();

@@ -116,7 +116,7 @@ pub use csv::{
 };
 pub use error::{ScenarioError, ScenarioErrorKind};
 pub use input::{MAX_INPUT_BYTES, read_input};
-pub use output::{OutputError, check_writable, write_atomic, write_file_atomic};
+pub use output::{OutputError, Staged, check_writable, write_atomic, write_file_atomic};
 pub use planning::{Planned, plan_report};
 pub use report::{
     EscapePoint, GeoPoint, PROJECTION, Report, ReportFrame, ReportPoint, read_report,

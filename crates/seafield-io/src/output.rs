@@ -292,6 +292,8 @@ impl Drop for TempGuard {
 /// in memory; opening a FIFO waits until a reader opens it. On any error an existing
 /// regular file is left as it was and the temporary files are removed.
 ///
+/// Several outputs of one command: [`Staged`].
+///
 /// # Errors
 /// The path cannot be written (see [`check_writable`]), `write` fails, or writing fails
 /// (for example `/dev/full`: no space left on device).
@@ -299,31 +301,137 @@ pub fn write_atomic<F>(path: &Path, write: F) -> Result<(), OutputError>
 where
     F: FnOnce(&mut dyn Write) -> io::Result<()>,
 {
-    match check(path)? {
-        Target::Replace(file) => replace(path, &file, write),
-        Target::InPlace(file) => rewrite_in_place(path, &file, &in_memory(path, write)?),
-        Target::Through(file) => write_through(path, &file, &in_memory(path, write)?),
+    let mut staged = Staged::new();
+    staged.stage(path, write)?;
+    staged.commit()
+}
+
+/// The outputs of one command, each made complete before any is put in place: a command
+/// that writes a report, a CSV and a plot either replaces all three or, when one of them
+/// cannot be made (a full disk, a device that refuses writing), none of the files.
+///
+/// [`Staged::stage`] makes an output's content (in a temporary file beside a regular file,
+/// in memory for the rest); [`Staged::commit`] puts them in place: first the character
+/// devices and FIFOs (which may still refuse: `/dev/full`), then the files rewritten in
+/// place (each put back if its rewrite fails), last the renames of the temporary files
+/// over the regular files, which do not fail once the temporary file exists beside its
+/// target. Dropped without a commit, it removes its temporary files and changes nothing.
+#[derive(Default)]
+pub struct Staged {
+    pending: Vec<Pending>,
+}
+
+/// One staged output.
+enum Pending {
+    /// A complete temporary file to rename over `file` (`path` as the user gave it).
+    Rename {
+        path: PathBuf,
+        file: PathBuf,
+        tmp: TempGuard,
+    },
+    /// Content for a regular file with several hard links.
+    InPlace {
+        path: PathBuf,
+        file: PathBuf,
+        content: Vec<u8>,
+    },
+    /// Content for a character device or a FIFO.
+    Through {
+        path: PathBuf,
+        file: PathBuf,
+        content: Vec<u8>,
+    },
+}
+
+impl Staged {
+    /// Nothing staged yet.
+    pub fn new() -> Self {
+        Staged::default()
+    }
+
+    /// Makes the content of the output `path` with `write`, to be put in place by
+    /// [`Staged::commit`] (see [`write_atomic`] for how each kind of path is written).
+    ///
+    /// # Errors
+    /// The path cannot be written ([`check_writable`]), or `write` or the temporary file
+    /// fails; nothing is changed then.
+    pub fn stage<F>(&mut self, path: &Path, write: F) -> Result<(), OutputError>
+    where
+        F: FnOnce(&mut dyn Write) -> io::Result<()>,
+    {
+        let pending = match check(path)? {
+            Target::Replace(file) => {
+                let tmp = fill_temp(path, &file, write)?;
+                Pending::Rename {
+                    path: path.to_owned(),
+                    file,
+                    tmp,
+                }
+            }
+            Target::InPlace(file) => Pending::InPlace {
+                content: in_memory(path, write)?,
+                path: path.to_owned(),
+                file,
+            },
+            Target::Through(file) => Pending::Through {
+                content: in_memory(path, write)?,
+                path: path.to_owned(),
+                file,
+            },
+        };
+        self.pending.push(pending);
+        Ok(())
+    }
+
+    /// [`Staged::stage`] with the whole content at hand.
+    ///
+    /// # Errors
+    /// As [`Staged::stage`].
+    pub fn stage_bytes(&mut self, path: &Path, contents: &[u8]) -> Result<(), OutputError> {
+        self.stage(path, |w| w.write_all(contents))
+    }
+
+    /// Puts every staged output in place, in the order the type's documentation gives.
+    ///
+    /// # Errors
+    /// The first output that fails; those after it in that order are left as they were
+    /// (and their temporary files removed).
+    pub fn commit(self) -> Result<(), OutputError> {
+        let rank = |p: &Pending| match p {
+            Pending::Through { .. } => 0,
+            Pending::InPlace { .. } => 1,
+            Pending::Rename { .. } => 2,
+        };
+        let mut pending = self.pending;
+        pending.sort_by_key(rank);
+        for p in pending {
+            match p {
+                Pending::Through {
+                    path,
+                    file,
+                    content,
+                } => write_through(&path, &file, &content)?,
+                Pending::InPlace {
+                    path,
+                    file,
+                    content,
+                } => rewrite_in_place(&path, &file, &content)?,
+                Pending::Rename { path, file, tmp } => rename_into(&path, &file, tmp)?,
+            }
+        }
+        Ok(())
     }
 }
 
-/// The content `write` makes.
-fn in_memory<F>(path: &Path, write: F) -> Result<Vec<u8>, OutputError>
-where
-    F: FnOnce(&mut dyn Write) -> io::Result<()>,
-{
-    let mut buf = Vec::new();
-    write(&mut buf).map_err(|e| fail(path, io_text(&e)))?;
-    Ok(buf)
-}
-
-/// Fills a temporary file beside `file` and renames it to `file`.
-fn replace<F>(path: &Path, file: &Path, write: F) -> Result<(), OutputError>
+/// The content of `write` as a complete, synced temporary file beside `file`, with the old
+/// file's permissions and owner (removed when the guard is dropped).
+fn fill_temp<F>(path: &Path, file: &Path, write: F) -> Result<TempGuard, OutputError>
 where
     F: FnOnce(&mut dyn Write) -> io::Result<()>,
 {
     let err = |e: &io::Error| fail(path, io_text(e));
     let (tmp, tmp_file) = create_temp(file, "new").map_err(|e| err(&e))?;
-    let mut guard = TempGuard(Some(tmp.clone()));
+    let guard = TempGuard(Some(tmp));
     // The old file's owner and permissions before any content, so that the content of a
     // private file is never readable by others.
     if let Ok(m) = fs::symlink_metadata(file) {
@@ -339,7 +447,12 @@ where
     write(&mut w).map_err(|e| err(&e))?;
     let tmp_file = w.into_inner().map_err(|e| err(e.error()))?;
     tmp_file.sync_all().map_err(|e| err(&e))?;
-    drop(tmp_file);
+    Ok(guard)
+}
+
+/// Renames the complete temporary file of `tmp` to `file`.
+fn rename_into(path: &Path, file: &Path, mut tmp: TempGuard) -> Result<(), OutputError> {
+    let err = |e: &io::Error| fail(path, io_text(e));
     // Only a regular file with no other link, or nothing, may be renamed over: checked
     // again in case the path was changed while the content was made.
     match fs::symlink_metadata(file) {
@@ -348,9 +461,22 @@ where
         Ok(_) => return Err(fail(path, "changed while the new content was made")),
         Err(e) => return Err(err(&e)),
     }
-    fs::rename(&tmp, file).map_err(|e| err(&e))?;
-    guard.0 = None;
+    let Some(from) = tmp.0.as_deref() else {
+        return Err(fail(path, "no temporary file"));
+    };
+    fs::rename(from, file).map_err(|e| err(&e))?;
+    tmp.0 = None;
     Ok(())
+}
+
+/// The content `write` makes.
+fn in_memory<F>(path: &Path, write: F) -> Result<Vec<u8>, OutputError>
+where
+    F: FnOnce(&mut dyn Write) -> io::Result<()>,
+{
+    let mut buf = Vec::new();
+    write(&mut buf).map_err(|e| fail(path, io_text(&e)))?;
+    Ok(buf)
 }
 
 /// Rewrites the regular file `file` in place with `content`, putting the old content back
@@ -868,6 +994,47 @@ mod unix_tests {
         );
         let left = entries(dir.path());
         assert!(left.is_empty() || left == ["full"], "{left:?}");
+    }
+
+    #[test]
+    fn staged_outputs_are_all_put_in_place_or_none_of_the_files() {
+        let dir = tempfile::tempdir().unwrap();
+        let (report, csv) = (dir.path().join("r.json"), dir.path().join("r.csv"));
+        fs::write(&report, "old report").unwrap();
+        fs::write(&csv, "old csv").unwrap();
+        // A device that refuses the content, committed after the files were made: the
+        // files are left as they were, and no temporary file is left behind.
+        let full = char_device(dir.path(), "full", 7);
+        let mut staged = Staged::new();
+        staged.stage_bytes(&report, b"new report").unwrap();
+        staged.stage_bytes(&csv, b"new csv").unwrap();
+        staged.stage_bytes(&full, b"no room").unwrap();
+        let e = staged.commit().unwrap_err();
+        assert!(e.to_string().ends_with("No space left on device"), "{e}");
+        assert_eq!(fs::read(&report).unwrap(), b"old report");
+        assert_eq!(fs::read(&csv).unwrap(), b"old csv");
+        let mut left = entries(dir.path());
+        left.retain(|n| n != "full");
+        assert_eq!(left, ["r.csv", "r.json"]);
+        // A content that fails to be made: nothing is changed either.
+        let mut staged = Staged::new();
+        staged.stage_bytes(&report, b"new report").unwrap();
+        let e = staged
+            .stage(&csv, |_| Err(io::Error::other("disk on fire")))
+            .unwrap_err();
+        assert!(e.to_string().ends_with("disk on fire"), "{e}");
+        drop(staged);
+        assert_eq!(fs::read(&report).unwrap(), b"old report");
+        let mut left = entries(dir.path());
+        left.retain(|n| n != "full");
+        assert_eq!(left, ["r.csv", "r.json"]);
+        // And when every one can be made, all are replaced.
+        let mut staged = Staged::new();
+        staged.stage_bytes(&report, b"new report").unwrap();
+        staged.stage_bytes(&csv, b"new csv").unwrap();
+        staged.commit().unwrap();
+        assert_eq!(fs::read(&report).unwrap(), b"new report");
+        assert_eq!(fs::read(&csv).unwrap(), b"new csv");
     }
 
     #[test]
