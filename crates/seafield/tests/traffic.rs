@@ -312,6 +312,26 @@ fn a_breach_a_vessel_forces_keeps_the_room_to_turn_from_the_obstacles() {
 }
 
 #[test]
+fn a_stand_on_ship_acting_alone_does_not_turn_through_islets_into_the_other_ships_way() {
+    // A turn-limited stand-on ship (20 deg/min) beside a cluster of islets to the south,
+    // a ship crossing from port at her own speed. No alteration suits; the one kept was
+    // 140° to starboard, whose run was clear from where she was but whose turn went
+    // through the islets: forced round to port by them, she crossed the other ship's bow
+    // at 0.79 Nm (bench --encounters 5000 --seed 40). The fallback ranks the turn too.
+    let s = generated("crossing-stand-on+obstacles", 166090362105345690);
+    let p = plan(&s).expect("valid");
+    assert!(p.outcome.is_reached(), "not reached: {:?}", p.outcome);
+    assert!(p.vessel_breaches.is_empty(), "{:?}", p.vessel_breaches);
+    let v = &s.vessels[0];
+    let (d, t) = sampled_min(&p, v);
+    assert!(
+        d >= s.planner.safety_distance_nm + v.radius_nm - 1e-9,
+        "{d} Nm from the vessel at t = {t} s"
+    );
+    assert!(common::route_clearance(&p.points, &s.obstacles) >= 1.0 - 1e-9);
+}
+
+#[test]
 fn a_goal_covered_by_a_vessel_at_anchor_is_unreachable_at_once() {
     let anchored = Vessel {
         position: Vec2::new(0.0, 15.8),

@@ -599,12 +599,47 @@ impl Steps<'_, '_> {
     /// A straight run on `course_deg` of [`TrafficParams::run_check_nm`] (at least a step)
     /// keeps the safety distance from every static obstacle.
     fn run_is_clear(&self, course_deg: f64) -> bool {
+        self.run_from_is_clear(self.position, course_deg)
+    }
+
+    /// [`Steps::run_is_clear`] from `from`.
+    fn run_from_is_clear(&self, from: Vec2, course_deg: f64) -> bool {
         let pl = self.planner;
         let len = pl.options.traffic.run_check_nm.max(pl.step_nm);
-        let to = self.position + course_to_unit(course_deg) * len;
+        let to = from + course_to_unit(course_deg) * len;
         pl.index
-            .segment_nearest_below(self.position, to, pl.safety_nm() + pl.slack_nm)
+            .segment_nearest_below(from, to, pl.safety_nm() + pl.slack_nm)
             .is_none()
+    }
+
+    /// The turn onto `course_deg` as a turn-limited ship sails it (at the largest rate,
+    /// step by step) keeps the safety distance from every static obstacle, and so does the
+    /// straight run after it ([`Steps::run_is_clear`]).
+    ///
+    /// Only for choosing among alterations none of which suits: a turn-limited stand-on
+    /// ship took 140° to starboard, its run clear from where she was, turned through a
+    /// cluster of islets to the south, was forced to port by them across the other ship's
+    /// bow, and broke her distance. Asked of every alteration, the turn made the rules
+    /// kept less often (an alteration whose turn only grazes the coast does well, the
+    /// steps' checks easing it round), with no fewer breaches in 155 000 encounters.
+    fn turn_and_run_are_clear(&self, course_deg: f64) -> bool {
+        let pl = self.planner;
+        let Some(m) = pl.max_turn_deg else {
+            return self.run_is_clear(course_deg);
+        };
+        let bound = pl.safety_nm() + pl.slack_nm;
+        let turn = turn_deg(self.course_deg, course_deg);
+        let steps = (turn.abs() / m - 1e-9).ceil().max(0.0) as usize;
+        let (mut p, mut c) = (self.position, self.course_deg);
+        for i in 0..steps {
+            c = normalize_course_deg(c + turn.signum() * m.min(turn.abs() - m * i as f64));
+            let q = p + course_to_unit(c) * pl.step_nm;
+            if pl.index.segment_nearest_below(p, q, bound).is_some() {
+                return false;
+            }
+            p = q;
+        }
+        self.run_from_is_clear(p, course_deg)
     }
 
     /// The smallest radius of the vessels acted for, Nm (`acting` is never empty here).
@@ -618,8 +653,9 @@ impl Steps<'_, '_> {
     /// The alteration from `base_deg` the acting encounters call for: the smallest of at
     /// least [`crate::traffic::colregs::ColregsConfig::min_alteration_deg`], on the sides
     /// they allow, that suits every vessel ([`Steps::alteration_suits`]); when none does,
-    /// the one that keeps the largest margin (safety before the rules), with a clear run
-    /// preferred. True with the course when it suits.
+    /// the one that keeps the largest margin (safety before the rules), with a clear turn
+    /// and run preferred ([`Steps::turn_and_run_are_clear`]). True with the course when it
+    /// suits.
     fn choose_alteration(
         &self,
         base_deg: f64,
@@ -661,7 +697,7 @@ impl Steps<'_, '_> {
                         return (c, true);
                     }
                     let margin = self.alteration_margin_in(c, movers, order);
-                    let key = (self.run_is_clear(c), margin, c);
+                    let key = (self.turn_and_run_are_clear(c), margin, c);
                     if best.is_none_or(|b| (key.0, key.1) > (b.0, b.1)) {
                         best = Some(key);
                     }
