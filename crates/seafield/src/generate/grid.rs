@@ -22,9 +22,13 @@ pub fn generation_cell_nm(scenario: &Scenario) -> f64 {
 /// proof that a safe route exists, a proof that none does, or `None` when the grid is too
 /// coarse to tell (or `cell_nm` is not a positive number, or the grid would be enormous).
 ///
-/// A start or goal closer than the safety distance to an obstacle is `Infeasible`. See the
-/// module documentation for why both answers are proofs. Cost: one pass over the
-/// cells, plus each obstacle's neighbourhood; a few milliseconds at 0.1 Nm for a 40 Nm box.
+/// A route arrives anywhere within the goal radius d1 of the goal, as the planner's does,
+/// so a goal closer than the safety distance to an obstacle can still be reached at a point
+/// of its disc that keeps it. A start closer than the safety distance to an obstacle, a goal
+/// inside one, or a goal whose whole disc is closer (clearance + d1 < safety) is
+/// `Infeasible`. See the module documentation for why both answers are proofs. Cost: one
+/// pass over the cells, plus each obstacle's neighbourhood; a few milliseconds at 0.1 Nm for
+/// a 40 Nm box.
 pub fn feasibility_by_grid(scenario: &Scenario, cell_nm: f64) -> Option<Feasibility> {
     verdict(scenario, cell_nm, Feasibility::Feasible)
 }
@@ -41,7 +45,7 @@ pub(super) fn verdict(
     }
     let safety = scenario.planner.safety_distance_nm;
     let start = scenario.ship.position;
-    let goal = scenario.goal.position;
+    let (goal, d1) = (scenario.goal.position, scenario.goal.radius_nm.max(0.0));
     let exact = |p: Vec2| {
         scenario
             .obstacles
@@ -49,18 +53,30 @@ pub(super) fn verdict(
             .map(|o| o.clearance_nm(p))
             .fold(f64::INFINITY, f64::min)
     };
-    if exact(start) < safety || exact(goal) < safety {
+    let at_goal = exact(goal);
+    // Clearance is 1-Lipschitz: no point of the disc keeps more than at_goal + d1.
+    if exact(start) < safety || at_goal == 0.0 || at_goal + d1 < safety {
         return Some(Feasibility::Infeasible);
     }
     let grid = Grid::build(scenario, cell_nm)?;
-    let (from, to) = (grid.cell_of(start), grid.cell_of(goal));
+    let from = grid.cell_of(start);
+    let goal_cell = grid.cell_of(goal);
+    let near_goal = |k: usize, within: f64| grid.centre_of(k).distance(goal) <= within;
+    // A conservative chain ends at the goal (joined to its own cell's centre inside that
+    // cell), or at the centre of a cell lying wholly in the disc (centre within d1 − 0.75·c).
     let feasible = || {
-        grid.search(safety + 0.75 * cell_nm, from, to, false)
-            .is_some()
+        grid.search(safety + 0.75 * cell_nm, from, goal_cell, false, |k| {
+            k == goal_cell || near_goal(k, d1 - 0.75 * cell_nm)
+        })
+        .is_some()
     };
+    // A safe route's last point lies in the disc, in a cell whose centre is within
+    // d1 + 0.75·c of the goal.
     let infeasible = || {
-        grid.search(safety - 0.75 * cell_nm, from, to, true)
-            .is_none()
+        grid.search(safety - 0.75 * cell_nm, from, goal_cell, true, |k| {
+            near_goal(k, d1 + 0.75 * cell_nm)
+        })
+        .is_none()
     };
     let order = match first {
         Feasibility::Feasible => [Feasibility::Feasible, Feasibility::Infeasible],
@@ -175,6 +191,11 @@ impl Grid {
         )
     }
 
+    /// The centre of cell `k` (row-major index).
+    pub(super) fn centre_of(&self, k: usize) -> Vec2 {
+        self.centre(k % self.nx, k / self.nx)
+    }
+
     /// The cell whose closed square contains `p` (a point of the box).
     pub(super) fn cell_of(&self, p: Vec2) -> usize {
         let i = ((p.x - self.lo.x) / self.cell)
@@ -240,18 +261,20 @@ impl Grid {
         }
     }
 
-    /// Depth-first search from cell `from` to cell `to` over the cells whose clearance
-    /// is at least `free`, 4-connected, or 8-connected with `diagonal`: the chain of cells.
+    /// Depth-first search from cell `from` to the first cell `arrives` accepts, over the
+    /// cells whose clearance is at least `free`, 4-connected, or 8-connected with
+    /// `diagonal`: the chain of cells. The search is steered towards cell `to`.
     pub(super) fn search(
         &self,
         free: f64,
         from: usize,
         to: usize,
         diagonal: bool,
+        arrives: impl Fn(usize) -> bool,
     ) -> Option<Vec<usize>> {
         const UNSEEN: u32 = u32::MAX;
         let c = &self.clearance;
-        if c[from] < free || c[to] < free {
+        if c[from] < free {
             return None;
         }
         let nx = self.nx;
@@ -262,9 +285,9 @@ impl Grid {
         parent[from] = from as u32;
         let mut next = [0usize; 8];
         while let Some(k) = stack.pop() {
-            if k == to {
-                let mut chain = vec![to];
-                let mut at = to;
+            if arrives(k) {
+                let mut chain = vec![k];
+                let mut at = k;
                 while at != from {
                     at = parent[at] as usize;
                     chain.push(at);

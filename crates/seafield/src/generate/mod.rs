@@ -11,9 +11,10 @@
 //!
 //! # Ground truth
 //! A *safe path* is a curve from the start to the goal every point of which has a clearance
-//! (distance to the nearest obstacle, 0 inside) of at least the safety distance s. Reaching
-//! the goal's radius d1 is the same question: the goal keeps s + [`ENDPOINT_MARGIN_NM`] >
-//! s + d1 from everything, so its whole d1-disc lies in the goal's free region.
+//! (distance to the nearest obstacle, 0 inside) of at least the safety distance s, ending
+//! anywhere in the goal's disc of radius d1, as the planner's routes do (generated goals keep
+//! s + [`ENDPOINT_MARGIN_NM`] > s + d1 from everything, so their whole disc is free; a
+//! scenario read from a file may have its goal within s of an obstacle).
 //!
 //! [`feasibility_by_grid`] lays square cells of side c over a box and computes the exact
 //! clearance of every cell centre. Clearance is 1-Lipschitz and every point of a cell is
@@ -23,15 +24,17 @@
 //!   s + 0.75·c; then every point of the cell keeps more than s. Two 4-adjacent cells are
 //!   joined by the segment between their centres, which lies in their union, and the start
 //!   (goal) is joined to its own cell's centre by a segment inside that cell. A 4-connected
-//!   chain of free cells from the start's cell to the goal's therefore *is* a safe path:
-//!   `Feasible` is proven.
+//!   chain of free cells from the start's cell to the goal's, or to a cell whose centre is
+//!   within d1 − 0.75·c of the goal (so the whole cell lies in the disc), therefore *is* a
+//!   safe path: `Feasible` is proven.
 //! * On the *optimistic* grid a cell is free when its centre's clearance is at least
 //!   s − 0.75·c. Every point p of a safe path lies in some (closed) cell whose centre is
 //!   within 0.71·c of p, so that centre keeps more than s − 0.75·c: every cell a safe path
 //!   touches is optimistic-free. The cells it touches form an 8-connected set (two closed
 //!   cells that are not 8-neighbours are disjoint, so a split would disconnect the path)
-//!   containing the start's cell and the goal's cell. If the 8-connected flood fill from
-//!   the start's cell does not reach the goal's cell, no safe path exists *inside the box*.
+//!   containing the start's cell and the cell of the path's last point, whose centre is
+//!   within d1 + 0.75·c of the goal. If the 8-connected flood fill from the start's cell
+//!   reaches no such cell, no safe path exists *inside the box*.
 //! * The box is the bounding box of the obstacles, the start and the goal, grown by
 //!   2·(s + detection range) + 2·c. That margin exceeds s, so the whole boundary of the box
 //!   (and everything outside it) is more than s from every obstacle. A safe path that

@@ -101,13 +101,25 @@ fn conservative_paths_are_safe() {
             let grid = Grid::build(&s, cell).unwrap();
             let safety = s.planner.safety_distance_nm;
             let (from, to) = (grid.cell_of(s.ship.position), grid.cell_of(s.goal.position));
-            let Some(chain) = grid.search(safety + 0.75 * cell, from, to, false) else {
+            let d1 = s.goal.radius_nm;
+            let arrives = |k: usize| {
+                k == to || grid.centre_of(k).distance(s.goal.position) <= d1 - 0.75 * cell
+            };
+            let Some(chain) = grid.search(safety + 0.75 * cell, from, to, false, arrives) else {
                 assert_eq!(category, Category::Enclosed);
                 continue;
             };
             let mut path = vec![s.ship.position];
-            path.extend(chain.iter().map(|&k| grid.centre(k % grid.nx, k / grid.nx)));
-            path.push(s.goal.position);
+            path.extend(chain.iter().map(|&k| grid.centre_of(k)));
+            let last = *path.last().unwrap();
+            if *chain.last().unwrap() == to {
+                path.push(s.goal.position);
+            } else {
+                assert!(
+                    last.distance(s.goal.position) < d1,
+                    "{category} #{seed}: ends outside the goal's disc"
+                );
+            }
             for w in path.windows(2) {
                 for o in &s.obstacles {
                     let c = o.segment_clearance_nm(w[0], w[1]);
@@ -147,4 +159,37 @@ fn witnessed_fallbacks_pass() {
         let w = witnessed_draw(category, FALLBACK_SEED, "fallback").expect("a draw passes");
         assert_eq!(check_witness(&w.scenario, &w.route), Ok(()), "{category}");
     }
+}
+
+/// A goal within the safety distance of a circle is reached at a point of its disc that
+/// keeps it, as the planner reaches it; a disc wholly within the distance is not.
+#[test]
+fn a_goal_near_an_obstacle_is_feasible_when_its_disc_holds_a_safe_point() {
+    let mut rng = Rng::new(3);
+    let mut s = realize(
+        &mut rng,
+        Layout {
+            length: 12.0,
+            obstacles: vec![],
+        },
+        "empty",
+    )
+    .unwrap();
+    let safety = s.planner.safety_distance_nm;
+    // The goal is 0.6·s from the circle: the points of its disc more than 0.4·s from it,
+    // away from the circle, keep s.
+    let g = s.goal.position;
+    s.obstacles.push(circle(g + Vec2::new(1.6 * safety, 0.0), safety));
+    s.goal.radius_nm = 0.8 * safety;
+    assert_eq!(
+        feasibility_by_grid(&s, 0.05 * safety),
+        Some(Feasibility::Feasible)
+    );
+    let plan = crate::plan(&s).unwrap();
+    assert!(plan.outcome.is_reached(), "{:?}", plan.outcome);
+    s.goal.radius_nm = 0.35 * safety;
+    assert_eq!(
+        feasibility_by_grid(&s, 0.05 * safety),
+        Some(Feasibility::Infeasible)
+    );
 }
