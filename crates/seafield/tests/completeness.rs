@@ -17,10 +17,21 @@ fn check_feasible(category: Category) {
 }
 
 fn check_seeds(category: Category, seeds: impl IntoIterator<Item = u64>) {
+    check_seeds_with(category, seeds, |_| {});
+}
+
+/// [`check_seeds`] on the generated scenarios as `change` leaves them (a change that keeps
+/// them feasible).
+fn check_seeds_with(
+    category: Category,
+    seeds: impl IntoIterator<Item = u64>,
+    change: impl Fn(&mut seafield::Scenario),
+) {
     let mut failures = Vec::new();
     for seed in seeds {
-        let g = generate(category, seed);
+        let mut g = generate(category, seed);
         assert_eq!(g.feasibility, Feasibility::Feasible);
+        change(&mut g.scenario);
         let s = &g.scenario;
         let plan = Planner::new(s)
             .expect("generated scenarios validate")
@@ -89,6 +100,23 @@ fn scenarios_once_found_stuck_are_reached_safely() {
             2491091302646354534,
             4436692133298902349,
         ],
+    );
+}
+
+/// Gaps 3e-7 Nm wider than twice the safety distance, at a 5 s step (a sixth of the
+/// generator's): the mid-line's entries were tried at a few steps from the neck only, where
+/// the guide's path still hugs the obstacles and no leg reaches them clear, and the ship
+/// stalled at the neck (9 of 400). A ship without a turn limit; the time step's change
+/// keeps the witness's proof, which is for any step of a ship without one.
+#[test]
+fn thin_gaps_are_passed_at_a_small_time_step() {
+    check_seeds_with(
+        Category::OffsetGap,
+        [42, 126, 129, 183, 256, 273, 282, 355, 380],
+        |s| {
+            s.planner.time_step_s = 5.0;
+            s.planner.max_steps = 200_000;
+        },
     );
 }
 

@@ -179,7 +179,8 @@ fn a_goal_near_an_obstacle_is_feasible_when_its_disc_holds_a_safe_point() {
     // The goal is 0.6·s from the circle: the points of its disc more than 0.4·s from it,
     // away from the circle, keep s.
     let g = s.goal.position;
-    s.obstacles.push(circle(g + Vec2::new(1.6 * safety, 0.0), safety));
+    s.obstacles
+        .push(circle(g + Vec2::new(1.6 * safety, 0.0), safety));
     s.goal.radius_nm = 0.8 * safety;
     assert_eq!(
         feasibility_by_grid(&s, 0.05 * safety),

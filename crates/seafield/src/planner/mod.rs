@@ -1125,9 +1125,10 @@ impl Planner<'_> {
     /// The mode that follows `path`, its narrow passages replaced by their mid-lines
     /// ([`passage::through_gaps`]).
     fn guide_mode(&self, path: Vec<Vec2>, leave: Option<(Vec2, f64)>) -> Mode {
+        let band_nm = self.step_nm + self.orbit_radius_nm;
         let params = passage::PassageParams {
             clear_nm: self.safety_nm() + self.slack_nm,
-            band_nm: self.step_nm + self.orbit_radius_nm,
+            band_nm,
             room_nm: if self.max_turn_deg.is_some() {
                 2.0 * self.step_nm + self.orbit_radius_nm
             } else {
@@ -1136,6 +1137,7 @@ impl Planner<'_> {
             corners: self.max_turn_deg.is_none() && self.safety_nm() >= self.step_nm,
             step_nm: self.step_nm,
             rejoin_window: self.options.rejoin_window,
+            entry_min_nm: band_nm.max(self.options.passage_entry_min * self.safety_nm()),
         };
         let (mut path, mut mid_lines, mut margins) =
             passage::through_gaps(&path, &self.index, params);

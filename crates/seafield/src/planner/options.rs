@@ -81,6 +81,13 @@ pub struct PlannerOptions {
     /// How many legs of a guide's path before and after a narrow gap may be replaced to
     /// enter and leave its mid-line. Default 48.
     pub rejoin_window: usize,
+    /// The shortest distance from a narrow gap's neck at which the ship may enter or
+    /// leave its mid-line, as a fraction of the safety distance (it is also at least a
+    /// step, and a step and a turning radius for a turn-limited ship); farther entries are
+    /// tried at doublings of it. Entries a few small steps from the neck lie where the
+    /// guide's path still hugs the inflated obstacles, so no leg reaches them clear of
+    /// those: at a 5 s step, 2 % of thin gaps were stalled in. Default 0.05.
+    pub passage_entry_min: f64,
     /// The longest landing of a turn-limited ship on a passage's mid-line, steps.
     /// Default 64.
     pub max_landing_steps: usize,
@@ -124,6 +131,7 @@ impl Default for PlannerOptions {
             maneuver_horizon_nm: 6.0,
             unlimited_search_turn_deg: 45.0,
             rejoin_window: 48,
+            passage_entry_min: 0.05,
             max_landing_steps: 64,
             reversal_turn_deg: 0.0,
             wobble_window: 12,

@@ -236,6 +236,9 @@ pub(super) struct PassageParams {
     /// How many path vertices before a gap's entry, and after its exit, may be cut short
     /// ([`super::PlannerOptions::rejoin_window`]).
     pub rejoin_window: usize,
+    /// The shortest distance of a mid-line's entry or exit from the neck, Nm: at least
+    /// `step_nm` and `band_nm` ([`super::PlannerOptions::passage_entry_min`]).
+    pub entry_min_nm: f64,
 }
 
 /// `path` with each narrow passage it squeezes through replaced by the passage's
@@ -299,12 +302,12 @@ pub(super) fn through_gaps(
             // first, then of at most 120°.
             //
             // The entry and the exit are chosen apart, each the nearest to the neck (of
-            // sizes doubling from a step, or a step and a turning radius) that has room
+            // sizes doubling from `entry_min_nm`) that has room
             // around it and a way on: in a dense field one side of a gap may be open and
             // the other crowded.
             const SIZES: [f64; 7] = [1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0];
-            let unit = p.step_nm.max(p.band_nm);
-            // Entries and exits without room at two steps from the neck at least: with a
+            let unit = p.entry_min_nm;
+            // Entries and exits without room at two units from the neck at least: with a
             // mid-line of two steps the turns onto and off it would follow each other.
             let corners = p.corners;
             for strict in [Some(45.0_f64), Some(120.0), None] {
@@ -821,6 +824,7 @@ mod tests {
             room_nm: 0.2,
             corners: false,
             rejoin_window: 48,
+            entry_min_nm: 0.1,
         };
         let (out, mid_lines, _) = through_gaps(&path, &index, p);
         assert_eq!(out.len(), 4, "{out:?}");
@@ -853,6 +857,7 @@ mod tests {
             room_nm: 0.2,
             corners: false,
             rejoin_window: 48,
+            entry_min_nm: 0.6,
         };
         for a_in in [-60.0, -30.0, 0.0, 20.0, 50.0_f64] {
             for a_out in [-50.0, -10.0, 0.0, 35.0, 60.0_f64] {
@@ -895,6 +900,7 @@ mod tests {
             room_nm: 0.2,
             corners: false,
             rejoin_window: 48,
+            entry_min_nm: 0.1,
         };
         assert_eq!(
             through_gaps(&path, &index, p),
