@@ -130,3 +130,21 @@ fn a_turn_limited_ship_joining_a_local_guide_out_of_a_stall_does_not_turn_back_a
         assert_eq!(chatter, 0, "{} #{seed}", category.name());
     }
 }
+
+#[test]
+fn a_turn_limited_ship_turned_towards_a_channel_wall_turns_away_in_time() {
+    // A turn-limited ship (71°/min) that the field turned 5° a step towards a channel's
+    // wall until only a turn of 25° back was safe: one chattering step. The look-ahead
+    // now also tries a turn the other way, which leaves a calm step after.
+    let (chatter, _, _) = turning_of(Category::Channel, 13_172_976_146_616_785_134);
+    assert_eq!(chatter, 0);
+}
+
+#[test]
+fn a_chord_onto_the_guide_leaves_a_calm_step_after_it() {
+    // A ship without a turn limit taking the chord onto the guide's path before a thin
+    // gap turned sharply into a place where straight on was blocked, then back: one
+    // chattering step. The chord's step is now settled as the nearest admissible one is.
+    let (chatter, _, _) = turning_of(Category::OffsetGap, 8_748_959_968_289_032_485);
+    assert_eq!(chatter, 0);
+}

@@ -211,6 +211,25 @@ impl Steps<'_, '_> {
                 }
             }
         }
+        // None the same way: a turn the other way that is calm after the last one and
+        // leaves a calm step (a turn-limited ship in a channel, turned by the field towards
+        // a wall until only a sharp turn back was safe).
+        let away = -turn.signum();
+        for k in [0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0] {
+            let t = away * (k * turn.abs()).min(limit);
+            if !self.calm(t) {
+                break;
+            }
+            let c = normalize_course_deg(self.course_deg + t);
+            if let Some(b) = self.admissible(c).filter(|&b| self.keeps_passage(b)) {
+                if t.abs() <= crate::metrics::CHATTER_TURN_DEG || self.calm_step_after(b, c, t) {
+                    return Some((c, b));
+                }
+            }
+            if t.abs() >= limit {
+                break;
+            }
+        }
         found
     }
 

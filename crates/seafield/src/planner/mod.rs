@@ -1029,9 +1029,12 @@ impl<'p, 'a> Steps<'p, 'a> {
             Some(h) if ruled.is_none() && self.admissible(desired).is_none() => {
                 let turn = turn_deg(self.course_deg, h);
                 let turn_ok = pl.max_turn_deg.is_none_or(|t| turn.abs() <= t) && self.calm(turn);
-                turn_ok
+                let found = turn_ok
                     .then(|| self.admissible(h).map(|to| (h, to)))
-                    .flatten()
+                    .flatten();
+                // Settled as the nearest admissible course is: a chord onto the path that
+                // turns sharply into a state with no calm step after was reversed at once.
+                self.settled(found)
             }
             _ => None,
         };
