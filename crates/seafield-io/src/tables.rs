@@ -15,11 +15,13 @@
 //!
 //! Here such a run of tables is read straight into [`RawObstacle`]s: a bare key of an
 //! obstacle, `=`, and a value that is a basic string without escapes, a decimal number, or
-//! an array of those on the same line. It is only an optimisation, and it never decides
-//! anything: whatever is outside that form (a comment, a value over several lines, an
-//! escape, an inline table, a quoted or dotted key, an underscore or a leading zero in a
-//! number, `inf`, a trailing comma, a key given twice, a key that is not an obstacle's…)
-//! makes it give up, and the `toml` crate reads the same text, with its errors. What it
+//! an array of those (over several lines if need be, as a polygon of a vertex a line is
+//! written, with or without a trailing comma). It is only an optimisation, and it never
+//! decides anything: whatever is outside that form (a comment, an escape, an inline table,
+//! a quoted or dotted key, an underscore or a leading zero in a number, `inf`, a key given
+//! twice, a key that is not an obstacle's…) makes it give up, and the `toml` crate reads
+//! the same text, with its errors. (A polygon of 10⁶ vertices, a vertex a line, took the
+//! `toml` crate 1.6 s and 650 MB.) What it
 //! accepts it reads as the `toml` crate does: integers as `i64` then `f64`, floats by
 //! `str::parse`.
 
@@ -30,37 +32,41 @@ use crate::scenario::{RawObstacle, RawPoint};
 pub(crate) fn obstacle_tables(text: &str) -> Option<Vec<RawObstacle>> {
     let mut out = Vec::new();
     let mut current: Option<RawObstacle> = None;
-    let mut rest = text;
-    while !rest.is_empty() {
-        let (line, next) = match rest.find('\n') {
-            Some(i) => (&rest[..i], &rest[i + 1..]),
-            None => (rest, ""),
-        };
-        rest = next;
-        let line = line.strip_suffix('\r').unwrap_or(line);
-        let t = line.trim_matches(|c| c == ' ' || c == '\t');
-        if t.is_empty() {
+    let mut c = Cursor {
+        s: text,
+        b: text.as_bytes(),
+        i: 0,
+    };
+    loop {
+        c.blank();
+        if c.peek().is_none() {
+            break;
+        }
+        if c.newline() {
             continue;
         }
-        if t == "[[obstacles]]" {
+        if c.b[c.i..].starts_with(b"[[obstacles]]") {
+            c.i += "[[obstacles]]".len();
+            c.blank();
+            c.end_of_line()?;
             out.extend(current.take());
             current = Some(RawObstacle::default());
             continue;
         }
         let o = current.as_mut()?;
-        let key_len = t.bytes().take_while(u8::is_ascii_lowercase).count();
-        let mut c = Cursor {
-            s: t,
-            b: t.as_bytes(),
-            i: key_len,
-        };
+        let key_len = c.b[c.i..]
+            .iter()
+            .take_while(|b| b.is_ascii_lowercase())
+            .count();
+        let key = &text[c.i..c.i + key_len];
+        c.i += key_len;
         c.blank();
         if c.peek() != Some(b'=') {
             return None;
         }
         c.i += 1;
         c.blank();
-        match &t[..key_len] {
+        match key {
             "kind" => set(&mut o.kind, c.string()?.to_owned())?,
             "center" => set(&mut o.center, c.point()?)?,
             "radius" => set(&mut o.radius, c.number()?)?,
@@ -70,9 +76,7 @@ pub(crate) fn obstacle_tables(text: &str) -> Option<Vec<RawObstacle>> {
             _ => return None,
         }
         c.blank();
-        if c.i != c.b.len() {
-            return None;
-        }
+        c.end_of_line()?;
     }
     out.extend(current);
     // No table at all is not a run of tables.
@@ -93,7 +97,7 @@ fn set<T>(slot: &mut Option<T>, value: T) -> Option<()> {
     Some(())
 }
 
-/// A position in one line.
+/// A position in the text.
 struct Cursor<'a> {
     s: &'a str,
     b: &'a [u8],
@@ -109,6 +113,32 @@ impl<'a> Cursor<'a> {
     fn blank(&mut self) {
         while matches!(self.peek(), Some(b' ' | b'\t')) {
             self.i += 1;
+        }
+    }
+
+    /// Steps over a newline (`\n` or `\r\n`, as TOML has them), if one is next.
+    fn newline(&mut self) -> bool {
+        match self.peek() {
+            Some(b'\n') => self.i += 1,
+            Some(b'\r') if self.b.get(self.i + 1) == Some(&b'\n') => self.i += 2,
+            _ => return false,
+        }
+        true
+    }
+
+    /// The end of a line: a newline, stepped over, or the end of the text.
+    fn end_of_line(&mut self) -> Option<()> {
+        (self.peek().is_none() || self.newline()).then_some(())
+    }
+
+    /// Skips spaces, tabs and newlines: the whitespace TOML allows between an array's
+    /// items (comments there are left to the `toml` crate).
+    fn blank_lines(&mut self) {
+        loop {
+            self.blank();
+            if !self.newline() {
+                return;
+            }
         }
     }
 
@@ -199,13 +229,14 @@ impl<'a> Cursor<'a> {
         self.s.get(from..j)
     }
 
-    /// `[` items `]` on one line, without a trailing comma.
+    /// `[` items `]`, on one line or over several (a polygon of a vertex a line), with or
+    /// without a trailing comma.
     fn array<T>(&mut self, mut item: impl FnMut(&mut Self) -> Option<T>) -> Option<Vec<T>> {
         if self.peek() != Some(b'[') {
             return None;
         }
         self.i += 1;
-        self.blank();
+        self.blank_lines();
         let mut out = Vec::new();
         if self.peek() == Some(b']') {
             self.i += 1;
@@ -213,11 +244,15 @@ impl<'a> Cursor<'a> {
         }
         loop {
             out.push(item(self)?);
-            self.blank();
+            self.blank_lines();
             match self.peek()? {
                 b',' => {
                     self.i += 1;
-                    self.blank();
+                    self.blank_lines();
+                    if self.peek() == Some(b']') {
+                        self.i += 1;
+                        return Some(out);
+                    }
                 }
                 b']' => {
                     self.i += 1;
@@ -245,16 +280,16 @@ impl<'a> Cursor<'a> {
             return None;
         }
         self.i += 1;
-        self.blank();
+        self.blank_lines();
         let x = self.number()?;
-        self.blank();
+        self.blank_lines();
         if self.peek() != Some(b',') {
             return None;
         }
         self.i += 1;
-        self.blank();
+        self.blank_lines();
         let y = self.number()?;
-        self.blank();
+        self.blank_lines();
         if self.peek() != Some(b']') {
             return None;
         }
@@ -296,11 +331,26 @@ mod tests {
     }
 
     #[test]
+    fn arrays_over_several_lines_read_as_the_toml_crate_reads_them() {
+        let text = "[[obstacles]]\nkind = \"polygon\"\nvertices = [\n  [0, 0],\n  [10, 0],\r\n  [\n10,\n 1\n],\n]\n\
+                    holes = [\n\n[[1, 0.2], [3, 0.2], [3, 0.4],],\n]\n\
+                    [[obstacles]]\nkind = \"line\"\npoints = [[0.1, 0.2],\n[0.3, 0.4]]\ncenter = [1, 2,]\n";
+        let fast = obstacle_tables(text).unwrap();
+        assert_eq!(fast.len(), 2);
+        assert_eq!(fast[0].vertices.as_ref().map(Vec::len), Some(3));
+        assert_eq!(Some(fast), by_toml(text));
+    }
+
+    #[test]
     fn anything_else_is_left_to_the_toml_crate() {
         for odd in [
             "[[obstacles]]\nradius = 1 # a comment\n",
-            "[[obstacles]]\ncenter = [1,\n2]\n",
-            "[[obstacles]]\ncenter = [1, 2,]\n",
+            "[[obstacles]]\ncenter = [1, # x\n2]\n",
+            "[[obstacles]]\ncenter = [1\n2]\n",
+            "[[obstacles]]\ncenter = [1, 2,,]\n",
+            "[[obstacles]]\ncenter = [,]\n",
+            "[[obstacles]]\ncenter = [1,\r2]\n",
+            "[[obstacles]]\ncenter =\n[1, 2]\n",
             "[[obstacles]]\nkind = \"ci\\u0072cle\"\n",
             "[[obstacles]]\nkind = 'circle'\n",
             "[[obstacles]]\ncenter = { lat = 1, lon = 2 }\n",
@@ -339,7 +389,8 @@ mod tests {
         // answers, the toml crate gives the same.
         let doc = "[[obstacles]]\nkind = \"circle\"\ncenter = [1.25, -10.5e1]\nradius = 0.218\n\
                    [[obstacles]]\nkind = \"polygon\"\nvertices = [[0, 0], [10, 0], [10, 1]]\n\
-                   holes = [[[1, 0.2], [3, 0.2], [3, 0.4]]]\n";
+                   holes = [[[1, 0.2], [3, 0.2], [3, 0.4]]]\n\
+                   [[obstacles]]\nkind = \"line\"\npoints = [\n  [0, 1],\n  [2, 3],\n]\n";
         let mut answered = 0;
         let mut check = |text: &str| {
             if let Some(fast) = obstacle_tables(text) {
