@@ -161,7 +161,9 @@ impl<'a> Planner<'a> {
         let scale = length_scale(scenario);
         // Straight runs of up to a few Nm, for turn-limited ships in channels.
         let straight_run = match max_turn_deg {
-            Some(_) => ((options.straight_run_nm * scale / step_nm).ceil() as usize).clamp(1, 400),
+            Some(_) => {
+                ((options.straight_run_nm * scale / step_nm).ceil() as usize).clamp(1, 100_000)
+            }
             None => 0,
         };
         let stall_window =
@@ -1204,6 +1206,41 @@ mod tests {
             colregs: Default::default(),
             planner: PlannerConfig::default(),
         }
+    }
+
+    #[test]
+    fn a_channel_too_narrow_to_turn_in_is_passed_at_a_one_second_step() {
+        // Room for the ship's centre 0.6 Nm wide, 4 Nm long; the tightest turn is 0.48 Nm
+        // in radius, so a state in the channel is safe only by the straight run out of it.
+        // The run was capped at 400 steps, 1.1 Nm at this step: no state in the channel was
+        // safe, and the ship went through on steps that were merely clear.
+        let wall = |x0: f64, x1: f64| {
+            Obstacle::Polygon(crate::obstacle::Polygon::new(vec![
+                Vec2::new(x0, 2.0),
+                Vec2::new(x1, 2.0),
+                Vec2::new(x1, 6.0),
+                Vec2::new(x0, 6.0),
+            ]))
+        };
+        let mut s = scenario(vec![wall(-3.0, -1.3), wall(1.3, 3.0)]);
+        s.ship.max_turn_rate_deg_per_min = Some(20.0);
+        // Off the channel's line: a run straight to the goal would make any state safe.
+        s.goal.position = Vec2::new(4.0, 12.0);
+        s.planner.time_step_s = 1.0;
+        s.planner.max_steps = 20_000;
+        // The turn-rate invariant holds in the channel: not merely steps that each keep
+        // the distance (the fallback of an unsafe state, which can end against a bend).
+        let planner = Planner::new(&s).unwrap();
+        assert!(planner.state_safe(Vec2::new(0.0, 2.5), 0.0));
+        assert!(!planner.state_safe(Vec2::new(0.0, 2.5), 10.0));
+        let p = planner.plan();
+        assert!(p.outcome.is_reached(), "{:?}", p.outcome);
+        let through = p
+            .points
+            .iter()
+            .filter(|q| (2.0..6.0).contains(&q.position.y));
+        assert!(through.clone().count() > 1000);
+        assert!(through.clone().all(|q| q.position.x.abs() <= 0.3 + 1e-9));
     }
 
     #[test]

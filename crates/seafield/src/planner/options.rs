@@ -39,7 +39,11 @@ pub struct PlannerOptions {
     /// a 25th of the start-to-goal distance, when both are below 1 Nm.
     ///
     /// The longest straight run to a safe orbit that makes a turn-limited ship's state
-    /// safe (channels narrower than a turning circle), Nm; at most 400 steps. Default 8.
+    /// safe (channels narrower than a turning circle), Nm; at most 100 000 steps. (It was
+    /// at most 400 steps, which at a 1 s step is about 1 Nm: a channel longer than that
+    /// had no safe state in it, and a ship ended against a bend with no course at all.)
+    /// A run costs an orbit query only every (safety − the orbit's clearance) / step
+    /// steps, a dozen in a narrow channel. Default 8.
     pub straight_run_nm: f64,
     /// The smallest radius of the local guide built at a stall, Nm (it is also at least
     /// six detection ranges plus four turning radii). Default 12.
