@@ -70,7 +70,9 @@ fn check_seeds_with(
 /// one whose guide hugged two obstacles 1e-3 Nm over the safety distance round a corner
 /// that a step's chord cuts by more (the guide now keeps half a step more first); a bay
 /// whose final approach had room at 6.35 band widths from the goal where the doubling of
-/// its length tried 4 (no room) and 8 (behind the ship).
+/// its length tried 4 (no room) and 8 (behind the ship); a thin gap whose neck a ship
+/// without a turn limit stalled at when a sharp turn there could be replaced by one the
+/// other way (the last offset gap).
 #[test]
 fn scenarios_once_found_stuck_are_reached_safely() {
     check_seeds(
@@ -99,6 +101,7 @@ fn scenarios_once_found_stuck_are_reached_safely() {
             377145241850936338,
             2491091302646354534,
             4436692133298902349,
+            5864913338003368164,
         ],
     );
 }

@@ -211,9 +211,14 @@ impl Steps<'_, '_> {
                 }
             }
         }
-        // None the same way: a turn the other way that is calm after the last one and
-        // leaves a calm step (a turn-limited ship in a channel, turned by the field towards
-        // a wall until only a sharp turn back was safe).
+        // None the same way: for a turn-limited ship, a turn the other way that is calm
+        // after the last one and leaves a calm step (in a channel, turned by the field
+        // towards a wall until only a sharp turn back was safe). Not for a ship without a
+        // limit, which can always turn back: there it cost a thin gap (offset gap
+        // #5864913338003368164 stalled at its neck).
+        if self.planner.max_turn_deg.is_none() {
+            return found;
+        }
         let away = -turn.signum();
         for k in [0.25, 0.5, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0] {
             let t = away * (k * turn.abs()).min(limit);
