@@ -332,6 +332,23 @@ fn a_stand_on_ship_acting_alone_does_not_turn_through_islets_into_the_other_ship
 }
 
 #[test]
+fn a_give_way_ship_does_not_run_ahead_of_a_slower_crossing_ship() {
+    // A generated crossing from starboard with its safety distance and detection range
+    // doubled: the give-way ship (14.6 kn) turned to starboard onto the other ship's course
+    // (5.1 kn), ahead of her, and held it: the range opened, so the alteration suited,
+    // and the route's course back crossed her bow, so the encounter never ended. 416 Nm
+    // and 28 h for a 17 Nm route. An alteration that only opens the range no longer suits
+    // while the route's course is a danger: she passes astern.
+    let mut s = generated("crossing-give-way+obstacles", 12374446202716186432);
+    s.planner.safety_distance_nm = 2.0;
+    s.planner.detection_range_nm = 3.0;
+    let p = planned(&s);
+    let length = route_length_nm(&p);
+    assert!(length < 60.0, "{length} Nm");
+    assert!(matches!(p.encounters[0].compliance, Compliance::Complied));
+}
+
+#[test]
 fn a_goal_covered_by_a_vessel_at_anchor_is_unreachable_at_once() {
     let anchored = Vessel {
         position: Vec2::new(0.0, 15.8),

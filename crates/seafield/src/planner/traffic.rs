@@ -19,7 +19,9 @@
 //!   (starboard first), the smallest that makes every vessel pass at
 //!   [`TrafficParams::clear_margin`] and, when crossing, passes astern of the other ship;
 //!   the course is then held ([`Action`]), not adjusted step by step, and chosen again
-//!   (from the same course, so on the same side) only when it no longer suits.
+//!   (from the same course, so on the same side) only when it no longer suits. For a
+//!   crossing ship, a course that only opens the range does not suit while the route's
+//!   own course is still a danger: she would have to come back across the other's bow.
 //!
 //! Every step is still checked against every vessel at every moment; when none keeps the
 //! distance (a faster ship closing on a boxed-in own ship), the step that keeps the most
@@ -150,6 +152,10 @@ pub(super) struct Track {
     /// within the horizon is the same encounter, and keeps its class (the rules do not
     /// change with own ship's heading while the ships are still in sight).
     pub(super) ended_s: Option<f64>,
+    /// Whether the route's own course is still a danger with this vessel (as of the
+    /// present step): then an alteration that only opens the range does not end the
+    /// encounter ([`Steps::alteration_suits`]).
+    route_dangerous: bool,
 }
 
 /// The alteration in force: the course held while any encounter acts.
@@ -178,6 +184,7 @@ impl Traffic {
                     phase: Phase::Idle,
                     encounter: Encounter::Safe,
                     ended_s: None,
+                    route_dangerous: false,
                 };
                 vessels
             ],
@@ -383,12 +390,13 @@ impl Steps<'_, '_> {
                     // alteration keeps suiting (an opening ship passes clear) and the
                     // encounter lasts as long as some course back to the route does not
                     // pass at the clear margin.
+                    track.route_dangerous = {
+                        let c = cpa(&own_intended, &movers[k]);
+                        c.dcpa_nm < danger && c.tcpa_s > 0.0 && c.tcpa_s < cfg.horizon_s
+                    };
                     let opened = !near_clear
                         && cpa(&own_now, &movers[k]).tcpa_s <= 0.0
-                        && !{
-                            let c = cpa(&own_intended, &movers[k]);
-                            c.dcpa_nm < danger && c.tcpa_s > 0.0 && c.tcpa_s < cfg.horizon_s
-                        };
+                        && !track.route_dangerous;
                     if !port_towards
                         && (opened
                             || (1..=n)
@@ -574,7 +582,19 @@ impl Steps<'_, '_> {
         let resolving = self.planner.options.traffic.resolving_speed * s.ship.speed_kn;
         acting.iter().all(|&k| {
             let c = cpa(&own, &movers[k]);
-            c.tcpa_s < s.colregs.horizon_s && c.relative_speed_kn >= resolving
+            // For a ship giving way to a crossing ship, a course that opens the range
+            // while the route's own course is still a danger is one she must come back
+            // across, ahead of the other ship or astern: it does not end the encounter
+            // (one ran 100 Nm ahead of a slower crossing ship). Not asked of the other
+            // classes: a stand-on ship acting alone may turn away (asked of her too, 9 of
+            // 3 000 encounters ran out of steps), and an overtaking ship past the other
+            // one opens the range until the route is clear (asked, one ran 200 Nm).
+            let track = &self.traffic.tracks[k];
+            let resolves = c.tcpa_s > 0.0
+                || track.phase != Phase::GiveWay
+                || track.encounter != Encounter::CrossingGiveWay
+                || !track.route_dangerous;
+            resolves && c.tcpa_s < s.colregs.horizon_s && c.relative_speed_kn >= resolving
         }) && self.alteration_margin_in(course_deg, movers, order) >= 0.0
             && !self.crosses_ahead_of_any(course_deg, movers, acting)
             && self.run_is_clear(course_deg)
