@@ -135,10 +135,10 @@ fn conservative_paths_are_safe() {
     }
 }
 
-#[test]
-fn an_empty_scenario_is_feasible() {
+/// A 12 Nm scenario with no obstacles.
+fn empty_scenario() -> crate::model::Scenario {
     let mut rng = Rng::new(3);
-    let s = realize(
+    realize(
         &mut rng,
         Layout {
             length: 12.0,
@@ -146,7 +146,12 @@ fn an_empty_scenario_is_feasible() {
         },
         "empty",
     )
-    .unwrap();
+    .unwrap()
+}
+
+#[test]
+fn an_empty_scenario_is_feasible() {
+    let s = empty_scenario();
     assert_eq!(feasibility_by_grid(&s, 0.1), Some(Feasibility::Feasible));
     assert_eq!(feasibility_by_grid(&s, 0.0), None);
     assert_eq!(feasibility_by_grid(&s, f64::NAN), None);
@@ -165,16 +170,7 @@ fn witnessed_fallbacks_pass() {
 /// keeps it, as the planner reaches it; a disc wholly within the distance is not.
 #[test]
 fn a_goal_near_an_obstacle_is_feasible_when_its_disc_holds_a_safe_point() {
-    let mut rng = Rng::new(3);
-    let mut s = realize(
-        &mut rng,
-        Layout {
-            length: 12.0,
-            obstacles: vec![],
-        },
-        "empty",
-    )
-    .unwrap();
+    let mut s = empty_scenario();
     let safety = s.planner.safety_distance_nm;
     // The goal is 0.6·s from the circle: the points of its disc more than 0.4·s from it,
     // away from the circle, keep s.
