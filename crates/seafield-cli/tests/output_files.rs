@@ -155,19 +155,21 @@ fn a_report_to_a_null_device_leaves_the_device() {
     );
 }
 
+/// The one line for an output on a full device.
+fn no_space_on(full: &std::path::Path) -> String {
+    format!(
+        "seafield: {}: cannot write: No space left on device",
+        full.display()
+    )
+}
+
 #[test]
 fn a_full_device_is_a_one_line_error_and_exit_2() {
     let dir = scenario_dir();
     let full = char_device(dir.path(), "full", 7);
     let r = plan_to(dir.path(), &full);
     assert_eq!(r.code, 2, "stderr: {}", r.stderr);
-    assert_eq!(
-        assert_one_line(&r),
-        format!(
-            "seafield: {}: cannot write: No space left on device",
-            full.display()
-        )
-    );
+    assert_eq!(assert_one_line(&r), no_space_on(&full));
     assert!(file_type(&full).is_char_device());
     let left = entries(dir.path());
     assert!(
@@ -198,13 +200,7 @@ fn when_one_output_cannot_be_written_the_others_are_left_as_they_were() {
         ],
     );
     assert_eq!(r.code, 2, "stderr: {}", r.stderr);
-    assert_eq!(
-        assert_one_line(&r),
-        format!(
-            "seafield: {}: cannot write: No space left on device",
-            full.display()
-        )
-    );
+    assert_eq!(assert_one_line(&r), no_space_on(&full));
     assert_eq!(
         fs::read_to_string(dir.path().join("r.json")).unwrap(),
         "last week's report"
