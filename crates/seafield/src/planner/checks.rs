@@ -180,7 +180,8 @@ impl Steps<'_, '_> {
     /// that overshoots, the field turning the ship towards a wall). It is replaced by the
     /// turn the same way nearest to it (¾, 1¼, ½, 1½, ¼ or twice as much, within the turn
     /// limit), or straight on, that is admissible and does leave that step (a step of at
-    /// most 5° leaves any); it is kept when none does: every step taken is still
+    /// most 5° leaves any), or for a turn-limited ship by a turn the other way that is calm
+    /// and leaves that step; it is kept when none does: every step taken is still
     /// admissible, the look-ahead only chooses among them. Not for a turn-limited ship
     /// following the global guide (a local one, out of a stall, is settled too).
     pub(super) fn settled(&self, found: Option<(f64, Vec2)>) -> Option<(f64, Vec2)> {
@@ -201,15 +202,22 @@ impl Steps<'_, '_> {
             return found;
         }
         let limit = self.planner.max_turn_deg.unwrap_or(180.0);
-        for k in [0.75, 1.25, 0.5, 1.5, 0.25, 2.0, 0.0] {
-            // A turn the same way is as calm against the last one as `turn`.
-            let t = (k * turn).clamp(-limit, limit);
+        // The step turning by `t` when it is admissible and leaves a calm step.
+        let settles = |t: f64| {
             let c = normalize_course_deg(self.course_deg + t);
-            if let Some(b) = self.admissible(c).filter(|&b| self.keeps_passage(b)) {
-                if t.abs() <= crate::metrics::CHATTER_TURN_DEG || self.calm_step_after(b, c, t) {
-                    return Some((c, b));
-                }
-            }
+            self.admissible(c)
+                .filter(|&b| self.keeps_passage(b))
+                .filter(|&b| {
+                    t.abs() <= crate::metrics::CHATTER_TURN_DEG || self.calm_step_after(b, c, t)
+                })
+                .map(|b| (c, b))
+        };
+        // A turn the same way is as calm against the last one as `turn`.
+        let same_way = [0.75, 1.25, 0.5, 1.5, 0.25, 2.0, 0.0]
+            .into_iter()
+            .find_map(|k| settles((k * turn).clamp(-limit, limit)));
+        if same_way.is_some() {
+            return same_way;
         }
         // None the same way: for a turn-limited ship, a turn the other way that is calm
         // after the last one and leaves a calm step (in a channel, turned by the field
@@ -225,11 +233,8 @@ impl Steps<'_, '_> {
             if !self.calm(t) {
                 break;
             }
-            let c = normalize_course_deg(self.course_deg + t);
-            if let Some(b) = self.admissible(c).filter(|&b| self.keeps_passage(b)) {
-                if t.abs() <= crate::metrics::CHATTER_TURN_DEG || self.calm_step_after(b, c, t) {
-                    return Some((c, b));
-                }
+            if let Some(step) = settles(t) {
+                return Some(step);
             }
             if t.abs() >= limit {
                 break;
