@@ -644,20 +644,13 @@ impl Steps<'_, '_> {
     /// steps' checks easing it round), with no fewer breaches in 155 000 encounters.
     fn turn_and_run_are_clear(&self, course_deg: f64) -> bool {
         let pl = self.planner;
-        let Some(m) = pl.max_turn_deg else {
-            return self.run_is_clear(course_deg);
-        };
         let bound = pl.safety_nm() + pl.slack_nm;
-        let turn = turn_deg(self.course_deg, course_deg);
-        let steps = (turn.abs() / m - 1e-9).ceil().max(0.0) as usize;
-        let (mut p, mut c) = (self.position, self.course_deg);
-        for i in 0..steps {
-            c = normalize_course_deg(c + turn.signum() * m.min(turn.abs() - m * i as f64));
-            let q = p + course_to_unit(c) * pl.step_nm;
-            if pl.index.segment_nearest_below(p, q, bound).is_some() {
+        let mut p = self.position;
+        for (a, b) in manoeuvre::turn_steps_of(p, self.course_deg, course_deg, &pl.motion()) {
+            if pl.index.segment_nearest_below(a, b, bound).is_some() {
                 return false;
             }
-            p = q;
+            p = b;
         }
         self.run_from_is_clear(p, course_deg)
     }

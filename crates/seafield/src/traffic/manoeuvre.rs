@@ -99,20 +99,14 @@ pub fn least_distance_nm(
     other: &Mover,
     horizon_s: f64,
 ) -> Option<f64> {
-    let turn = turn_deg(from_course_deg, course_deg);
-    let turn_steps = motion
-        .max_turn_deg
-        .map_or(0, |m| (turn.abs() / m - 1e-9).ceil().max(0.0) as usize);
-    let (mut p, mut c) = (from, from_course_deg);
+    let mut p = from;
     let mut least = f64::INFINITY;
     let dt = motion.step_s;
-    for i in 0..turn_steps {
-        let m = motion.max_turn_deg.unwrap_or(180.0);
-        c = normalize_course_deg(c + turn.signum() * m.min(turn.abs() - m * i as f64));
-        let b = p + course_to_unit(c) * motion.step_nm();
+    let mut turn_steps = 0;
+    for (i, (a, b)) in turn_steps_of(from, from_course_deg, course_deg, motion).enumerate() {
         let t0 = dt * i as f64;
-        least = least.min(closest_on_step(p, b, t0, t0 + dt, other).distance_nm);
-        p = b;
+        least = least.min(closest_on_step(a, b, t0, t0 + dt, other).distance_nm);
+        (p, turn_steps) = (b, i + 1);
     }
     let t_end = dt * turn_steps as f64;
     let own = Mover::from_course(p, course_deg, motion.speed_kn);
@@ -127,6 +121,30 @@ pub fn least_distance_nm(
         return None;
     }
     Some(least)
+}
+
+/// The steps of own ship's turn from `from_course_deg` onto `course_deg` at her largest
+/// rate, each from its start to its end (none without a turn limit: she turns within the
+/// next step, or when the course is reached already).
+pub fn turn_steps_of(
+    from: Vec2,
+    from_course_deg: f64,
+    course_deg: f64,
+    motion: &Motion,
+) -> impl Iterator<Item = (Vec2, Vec2)> {
+    let turn = turn_deg(from_course_deg, course_deg);
+    let m = motion.max_turn_deg.unwrap_or(180.0);
+    let steps = motion
+        .max_turn_deg
+        .map_or(0, |m| (turn.abs() / m - 1e-9).ceil().max(0.0) as usize);
+    let step_nm = motion.step_nm();
+    let (mut p, mut c) = (from, from_course_deg);
+    (0..steps).map(move |i| {
+        c = normalize_course_deg(c + turn.signum() * m.min(turn.abs() - m * i as f64));
+        let b = p + course_to_unit(c) * step_nm;
+        let a = std::mem::replace(&mut p, b);
+        (a, b)
+    })
 }
 
 /// Whether own ship, holding `course_deg` from `from` for one more step, would then still
