@@ -321,26 +321,34 @@ pub struct Staged {
     pending: Vec<Pending>,
 }
 
-/// One staged output.
-enum Pending {
-    /// A complete temporary file to rename over `file` (`path` as the user gave it).
-    Rename {
-        path: PathBuf,
-        file: PathBuf,
-        tmp: TempGuard,
-    },
-    /// Content for a regular file with several hard links.
-    InPlace {
-        path: PathBuf,
-        file: PathBuf,
-        content: Vec<u8>,
-    },
+/// One staged output: the path as the user gave it, the file it names, and how it is put
+/// in place.
+struct Pending {
+    path: PathBuf,
+    file: PathBuf,
+    put: Put,
+}
+
+/// How a staged output is put in place.
+enum Put {
     /// Content for a character device or a FIFO.
-    Through {
-        path: PathBuf,
-        file: PathBuf,
-        content: Vec<u8>,
-    },
+    Through(Vec<u8>),
+    /// Content for a regular file with several hard links.
+    InPlace(Vec<u8>),
+    /// A complete temporary file to rename over the file.
+    Rename(TempGuard),
+}
+
+impl Put {
+    /// Where it comes in [`Staged::commit`]: the writes that may still fail first, the
+    /// renames (which do not, once their temporary file exists) last.
+    fn rank(&self) -> u8 {
+        match self {
+            Put::Through(_) => 0,
+            Put::InPlace(_) => 1,
+            Put::Rename(_) => 2,
+        }
+    }
 }
 
 impl Staged {
@@ -359,27 +367,19 @@ impl Staged {
     where
         F: FnOnce(&mut dyn Write) -> io::Result<()>,
     {
-        let pending = match check(path)? {
+        let (file, put) = match check(path)? {
             Target::Replace(file) => {
                 let tmp = fill_temp(path, &file, write)?;
-                Pending::Rename {
-                    path: path.to_owned(),
-                    file,
-                    tmp,
-                }
+                (file, Put::Rename(tmp))
             }
-            Target::InPlace(file) => Pending::InPlace {
-                content: in_memory(path, write)?,
-                path: path.to_owned(),
-                file,
-            },
-            Target::Through(file) => Pending::Through {
-                content: in_memory(path, write)?,
-                path: path.to_owned(),
-                file,
-            },
+            Target::InPlace(file) => (file, Put::InPlace(in_memory(path, write)?)),
+            Target::Through(file) => (file, Put::Through(in_memory(path, write)?)),
         };
-        self.pending.push(pending);
+        self.pending.push(Pending {
+            path: path.to_owned(),
+            file,
+            put,
+        });
         Ok(())
     }
 
@@ -397,26 +397,13 @@ impl Staged {
     /// The first output that fails; those after it in that order are left as they were
     /// (and their temporary files removed).
     pub fn commit(self) -> Result<(), OutputError> {
-        let rank = |p: &Pending| match p {
-            Pending::Through { .. } => 0,
-            Pending::InPlace { .. } => 1,
-            Pending::Rename { .. } => 2,
-        };
         let mut pending = self.pending;
-        pending.sort_by_key(rank);
-        for p in pending {
-            match p {
-                Pending::Through {
-                    path,
-                    file,
-                    content,
-                } => write_through(&path, &file, &content)?,
-                Pending::InPlace {
-                    path,
-                    file,
-                    content,
-                } => rewrite_in_place(&path, &file, &content)?,
-                Pending::Rename { path, file, tmp } => rename_into(&path, &file, tmp)?,
+        pending.sort_by_key(|p| p.put.rank());
+        for Pending { path, file, put } in pending {
+            match put {
+                Put::Through(content) => write_through(&path, &file, &content)?,
+                Put::InPlace(content) => rewrite_in_place(&path, &file, &content)?,
+                Put::Rename(tmp) => rename_into(&path, &file, tmp)?,
             }
         }
         Ok(())
@@ -1005,6 +992,12 @@ mod unix_tests {
         // A device that refuses the content, committed after the files were made: the
         // files are left as they were, and no temporary file is left behind.
         let full = char_device(dir.path(), "full", 7);
+        // The directory's entries but the device.
+        let files_left = || {
+            let mut left = entries(dir.path());
+            left.retain(|n| n != "full");
+            left
+        };
         let mut staged = Staged::new();
         staged.stage_bytes(&report, b"new report").unwrap();
         staged.stage_bytes(&csv, b"new csv").unwrap();
@@ -1013,9 +1006,7 @@ mod unix_tests {
         assert!(e.to_string().ends_with("No space left on device"), "{e}");
         assert_eq!(fs::read(&report).unwrap(), b"old report");
         assert_eq!(fs::read(&csv).unwrap(), b"old csv");
-        let mut left = entries(dir.path());
-        left.retain(|n| n != "full");
-        assert_eq!(left, ["r.csv", "r.json"]);
+        assert_eq!(files_left(), ["r.csv", "r.json"]);
         // A content that fails to be made: nothing is changed either.
         let mut staged = Staged::new();
         staged.stage_bytes(&report, b"new report").unwrap();
@@ -1025,9 +1016,7 @@ mod unix_tests {
         assert!(e.to_string().ends_with("disk on fire"), "{e}");
         drop(staged);
         assert_eq!(fs::read(&report).unwrap(), b"old report");
-        let mut left = entries(dir.path());
-        left.retain(|n| n != "full");
-        assert_eq!(left, ["r.csv", "r.json"]);
+        assert_eq!(files_left(), ["r.csv", "r.json"]);
         // And when every one can be made, all are replaced.
         let mut staged = Staged::new();
         staged.stage_bytes(&report, b"new report").unwrap();
