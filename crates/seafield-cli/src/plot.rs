@@ -69,8 +69,7 @@ pub fn check_animation_path(path: &Path) -> Result<(), String> {
 }
 
 /// Draws the animated figure of the voyage: the file content for `path` (named in errors).
-/// The title is the scenario's name, else the scenario file's stem, as the
-/// plot's.
+/// The title is the scenario's name, else the scenario file's stem, as the plot's.
 pub fn render_animation(
     path: &Path,
     scenario: &Scenario,

@@ -20,10 +20,9 @@
 //! decides anything: whatever is outside that form (a comment, an escape, an inline table,
 //! a quoted or dotted key, an underscore or a leading zero in a number, `inf`, a key given
 //! twice, a key that is not an obstacle's…) makes it give up, and the `toml` crate reads
-//! the same text, with its errors. (A polygon of 10⁶ vertices, a vertex a line, took the
-//! `toml` crate 1.6 s and 650 MB.) What it
-//! accepts it reads as the `toml` crate does: integers as `i64` then `f64`, floats by
-//! `str::parse`.
+//! the same text, with its errors. What it accepts it reads as the `toml` crate does:
+//! integers as `i64` then `f64`, floats by `str::parse`. (A polygon of 10⁶ vertices, a
+//! vertex a line, had cost 1.6 s and 650 MB in the `toml` crate.)
 
 use crate::scenario::{RawObstacle, RawPoint};
 
