@@ -390,9 +390,9 @@ fn edges_of(o: &Obstacle) -> usize {
     }
 }
 
-/// The largest coordinate magnitude of the obstacles `ids` (at least 1).
+/// The largest coordinate magnitude of the obstacles `ids` (at least the smallest normal f64).
 fn scale_of(obstacles: &[Obstacle], ids: &[usize]) -> f64 {
-    ids.iter().fold(1.0_f64, |scale, &i| {
+    ids.iter().fold(f64::MIN_POSITIVE, |scale, &i| {
         let (lo, hi) = obstacles[i].bounds();
         scale
             .max(lo.x.abs())
