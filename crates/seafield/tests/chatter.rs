@@ -88,7 +88,8 @@ fn a_withdrawal_to_the_first_pending_point_remembers_the_turn_into_it() {
 fn a_turn_limited_ship_on_a_guide_makes_the_turns_of_a_bend_in_full() {
     // A ship of 14°/min in a bend channel: the look-ahead, cutting the guide's turns to
     // leave a straight step after them, missed the bend three times and the plan ended
-    // stuck. On a guide a turn-limited ship makes its turns in full.
+    // stuck. On a guide followed from the start, or out of a second stall near the same
+    // place, a turn-limited ship makes its turns in full.
     let (chatter, _, _) = turning_of(Category::BendChannel, 2_007_193_962_141_557_834);
     assert_eq!(chatter, 0);
 }
@@ -118,7 +119,8 @@ fn a_turn_limited_ship_joining_a_local_guide_out_of_a_stall_does_not_turn_back_a
     // chattering step each where a stall's local guide took over: turning onto its path
     // in full (the look-ahead was skipped on every guide for a turn-limited ship) left
     // only a turn back (−38.6° twice, then +16.7°). The look-ahead now settles the turns
-    // onto a local guide too; the global guide's bends are still turned in full (above).
+    // onto any guide's path out of a stall (the bends of one followed from the start are
+    // still turned in full, above).
     for (category, seed) in [
         (Category::CircleField, 7_028_165_227_358_808_092),
         (Category::CircleField, 17_477_391_288_931_755_164),
@@ -147,4 +149,24 @@ fn a_chord_onto_the_guide_leaves_a_calm_step_after_it() {
     // chattering step. The chord's step is now settled as the nearest admissible one is.
     let (chatter, _, _) = turning_of(Category::OffsetGap, 8_748_959_968_289_032_485);
     assert_eq!(chatter, 0);
+}
+
+#[test]
+fn a_stall_among_a_few_dozen_obstacles_follows_the_global_guide_to_the_goal() {
+    // A stall's local guide held every obstacle of these charts, yet its path was followed
+    // for half the local radius only, and the field that took over wandered: 827° of
+    // turning in a circle field (the shortest path's: 64°), 1 113° beside a U trap (45°).
+    // A local guide holding more than an eighth of the chart now gives way to the global
+    // one, whose path is followed to the goal: 68° and 77°.
+    for (category, seed) in [
+        (Category::CircleField, 8_034_006_224_735_100_167),
+        (Category::UTrap, 14_703_382_101_945_203_154),
+    ] {
+        let (chatter, turning, reference) = turning_of(category, seed);
+        assert_eq!(chatter, 0, "{category:?}");
+        assert!(
+            turning <= 2.0 * reference,
+            "{category:?}: {turning}° against {reference}°"
+        );
+    }
 }

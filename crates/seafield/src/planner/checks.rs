@@ -183,17 +183,23 @@ impl Steps<'_, '_> {
     /// most 5° leaves any), or for a turn-limited ship by a turn the other way that is calm
     /// and leaves that step; it is kept when none does: every step taken is still
     /// admissible, the look-ahead only chooses among them. Not for a turn-limited ship
-    /// following the global guide (a local one, out of a stall, is settled too).
+    /// following a guide from the start (a path out of a stall is settled too).
     pub(super) fn settled(&self, found: Option<(f64, Vec2)>) -> Option<(f64, Vec2)> {
         let (course, to) = found?;
         let turn = turn_deg(self.course_deg, course);
-        // A turn-limited ship on the global guide makes the turns its path asks for in
-        // full: the path's bends and passages are planned with the room to turn, and a
-        // smaller turn there can cost the bend (a channel bend at 14°/min was missed). A
-        // local guide's path out of a stall is joined from wherever the field left the
+        // A turn-limited ship on a guide followed from the start makes the turns its path
+        // asks for in full: the path's bends and passages are planned with the room to
+        // turn, and a smaller turn there can cost the bend (a channel bend at 14°/min was
+        // missed). A path out of a stall is joined from wherever the field left the
         // ship: turning onto it in full overshot it (a reversal right after).
         if self.planner.max_turn_deg.is_some()
-            && matches!(self.mode, Mode::Guide { leave: None, .. })
+            && matches!(
+                self.mode,
+                Mode::Guide {
+                    out_of_stall: false,
+                    ..
+                }
+            )
         {
             return found;
         }

@@ -203,14 +203,21 @@ impl<'a> Planner<'a> {
     }
 
     /// The guide over the obstacles within the local radius of `center`: cheap to build
-    /// among thousands of obstacles, and enough to get out of the trap at hand.
-    fn local_guide(&self, center: Vec2) -> Guides<'a> {
+    /// among thousands of obstacles, and enough to get out of the trap at hand. `None`
+    /// when it would hold more than [`PlannerOptions::local_guide_max_share`] of them: it
+    /// would be no cheaper than the global guide, which is built once for every later
+    /// escape and whose path leads to the goal.
+    fn local_guide(&self, center: Vec2) -> Option<Guides<'a>> {
         let r = self.local_radius_nm;
         let mut prims = Vec::new();
         self.index.primitives_near(center, r, &mut prims);
         let mut ids: Vec<usize> = prims.iter().map(|p| p.obstacle).collect();
         ids.sort_unstable();
         ids.dedup();
+        let all = self.scenario.obstacles.len() as f64;
+        if ids.len() as f64 > self.options.local_guide_max_share * all {
+            return None;
+        }
         // The box `primitives_near` looked in.
         let (lo, hi) = (center - Vec2::new(r, r), center + Vec2::new(r, r));
         let mut obstacles = Vec::with_capacity(ids.len());
@@ -236,7 +243,7 @@ impl<'a> Planner<'a> {
                 _ => obstacles.push(o.clone()),
             }
         }
-        self.guides(self.coarse(GuideChart::owned(obstacles)))
+        Some(self.guides(self.coarse(GuideChart::owned(obstacles))))
     }
 
     /// `chart` with the coarse outline of its large obstacles for the stall's searches
@@ -660,6 +667,10 @@ enum Mode {
         progress_nm: f64,
         /// For a local guide: back to the field once this far from this point.
         leave: Option<(Vec2, f64)>,
+        /// The path is an escape's out of a stall (not the first near an earlier one),
+        /// joined from wherever the field left the ship: a turn-limited ship's turns onto
+        /// it are settled ([`Steps::settled`]).
+        out_of_stall: bool,
         /// The path's narrow passages, where the ship steps exactly along the path.
         exact: Vec<Passage>,
     },
@@ -860,7 +871,7 @@ impl<'p, 'a> Steps<'p, 'a> {
         if (follow || planner.goal_is_tight()) && steps.reference() {
             let guide = planner.escape_guide();
             if let GuidePath::Path(path) = guide.path(s.ship.position, planner.target) {
-                let mode = planner.guide_mode(path, None);
+                let mode = planner.guide_mode(path, None, false);
                 if let (false, Mode::Guide { exact, .. }) = (follow, &mode) {
                     steps.approach = exact
                         .last()
@@ -963,12 +974,10 @@ impl<'p, 'a> Steps<'p, 'a> {
                     self.committed_step = self.step;
                     // On along the guide from where the manoeuvre ended: the field is what
                     // led the ship into trouble.
-                    self.mode = match pl
-                        .local_guide(self.position)
-                        .path_within(self.position, goal, Prefer::Auto)
-                        .0
-                    {
-                        GuidePath::Path(p) => pl.guide_mode(p, None),
+                    let local = pl.local_guide(self.position);
+                    let guide = local.as_ref().unwrap_or_else(|| pl.escape_guide());
+                    self.mode = match guide.path_within(self.position, goal, Prefer::Auto).0 {
+                        GuidePath::Path(p) => pl.guide_mode(p, None, false),
                         GuidePath::Unreachable { .. } => Mode::Field,
                     };
                     self.since_progress = 0;
@@ -1095,7 +1104,7 @@ impl<'p, 'a> Steps<'p, 'a> {
         }
         self.approach = None;
         if let GuidePath::Path(path) = pl.escape_guide().path(self.position, pl.target) {
-            self.mode = pl.guide_mode(path, None);
+            self.mode = pl.guide_mode(path, None, false);
         }
     }
 
@@ -1129,7 +1138,7 @@ impl Iterator for Steps<'_, '_> {
 impl Planner<'_> {
     /// The mode that follows `path`, its narrow passages replaced by their mid-lines
     /// ([`passage::through_gaps`]).
-    fn guide_mode(&self, path: Vec<Vec2>, leave: Option<(Vec2, f64)>) -> Mode {
+    fn guide_mode(&self, path: Vec<Vec2>, leave: Option<(Vec2, f64)>, out_of_stall: bool) -> Mode {
         let band_nm = self.step_nm + self.orbit_radius_nm;
         let params = passage::PassageParams {
             clear_nm: self.safety_nm() + self.slack_nm,
@@ -1177,6 +1186,7 @@ impl Planner<'_> {
             cum,
             progress_nm: 0.0,
             leave,
+            out_of_stall,
             exact,
         }
     }

@@ -48,6 +48,14 @@ pub struct PlannerOptions {
     /// The smallest radius of the local guide built at a stall, Nm (it is also at least
     /// six detection ranges plus four turning radii). Default 12.
     pub local_radius_min_nm: f64,
+    /// A stall's local guide is used only when it holds at most this share of the
+    /// chart's obstacles; else the global guide answers (built once for the plan, its
+    /// path followed all the way to the goal rather than for half the local radius).
+    /// Among a few dozen circles the local guide holds them all, and the field that took
+    /// over where its path ended turned the routes 1.8 times as much as their shortest
+    /// safe paths (`bench --random 10000 --seed 1`, from the start); with the global
+    /// guide, 1.5 times, and the dense fields plan faster. Default 0.125.
+    pub local_guide_max_share: f64,
     /// A local guide takes an obstacle of more edges than this as the lines of its edges
     /// near the stall, not whole (a stall beside a coast must not copy the coast).
     /// Default 1 024.
@@ -126,6 +134,7 @@ impl Default for PlannerOptions {
             guide_slack: 2e-3,
             straight_run_nm: 8.0,
             local_radius_min_nm: 12.0,
+            local_guide_max_share: 0.125,
             local_whole_edges: 1024,
             coarse_guide_tolerance: 0.05,
             field_scan_max: 256,

@@ -37,8 +37,9 @@ impl Steps<'_, '_> {
             return false;
         }
         let goal = &pl.scenario.goal;
-        let path = match pl
-            .local_guide(self.position)
+        let local = pl.local_guide(self.position);
+        let guide = local.as_ref().unwrap_or_else(|| pl.escape_guide());
+        let path = match guide
             .path_within(self.position, pl.target, Prefer::Narrow)
             .0
         {

@@ -99,9 +99,11 @@ impl Steps<'_, '_> {
     ///
     /// First the guide answers whether any safe route is left: a *local* guide, over the
     /// obstacles within [`Planner::local_radius_nm`] of the stall, unless an earlier
-    /// escape started near here or many have been needed, when the global guide over all
-    /// obstacles is used. No path among a subset of the obstacles proves that there is none
-    /// among all of them, so either answer of "unreachable" is final.
+    /// escape started near here, many have been needed, or the local guide would hold
+    /// more than [`PlannerOptions::local_guide_max_share`] of the obstacles, when the
+    /// global guide over all obstacles is used. No path among a subset of the obstacles
+    /// proves that there is none among all of them, so either answer of "unreachable" is
+    /// final.
     pub(super) fn escape(&mut self) -> bool {
         // A turn-limited ship that stalls again near the goal may need to line up with a
         // narrow way in: a search finds it, where the guide's corners cannot be followed.
@@ -171,7 +173,7 @@ impl Steps<'_, '_> {
                 || repeat
                 || following.is_some()
                 || self.escapes.len() >= pl.options.local_escapes;
-            let local = (!global).then(|| pl.local_guide(stall));
+            let local = if global { None } else { pl.local_guide(stall) };
             let guide = local.as_ref().unwrap_or_else(|| pl.escape_guide());
             within = local.is_some().then_some((stall, r / 2.0));
             // Withdraw only where the guide can take the ship on from. A path from there
@@ -228,7 +230,10 @@ impl Steps<'_, '_> {
         });
         self.mode = match cfg.escape {
             EscapeStrategy::Guide | EscapeStrategy::None => match path {
-                Some(path) => pl.guide_mode(path, within),
+                // Settled turns onto it, unless the ship stalled near here before: then
+                // they may be what missed a bend there (a channel at 14°/min was missed
+                // three times), and the path's turns are made in full.
+                Some(path) => pl.guide_mode(path, within, !repeat),
                 None => Mode::Field,
             },
             EscapeStrategy::WallFollow => {
