@@ -646,7 +646,12 @@ impl Steps<'_, '_> {
         let pl = self.planner;
         let bound = pl.safety_nm() + pl.slack_nm;
         let mut p = self.position;
-        for (a, b) in manoeuvre::turn_steps_of(p, self.course_deg, course_deg, &pl.motion()) {
+        // The turn within the way-out horizon (beyond it, it does not decide this step).
+        let dt = pl.scenario.planner.time_step_s;
+        let within = (pl.options.traffic.way_out_horizon_s / dt).ceil().max(0.0) as usize + 1;
+        let motion = pl.motion();
+        let turn = manoeuvre::turn_steps_of(p, self.course_deg, course_deg, &motion);
+        for (a, b) in turn.take(within) {
             if pl.index.segment_nearest_below(a, b, bound).is_some() {
                 return false;
             }

@@ -103,7 +103,11 @@ pub fn least_distance_nm(
     let mut least = f64::INFINITY;
     let dt = motion.step_s;
     let mut turn_steps = 0;
-    for (i, (a, b)) in turn_steps_of(from, from_course_deg, course_deg, motion).enumerate() {
+    // Steps of the turn beyond the horizon do not matter (a ship that turns a hair a step
+    // would otherwise be stepped through a turn of 10³⁰⁰ steps).
+    let within = (horizon_s / dt).ceil().max(0.0) as usize + 1;
+    let turn = turn_steps_of(from, from_course_deg, course_deg, motion).take(within);
+    for (i, (a, b)) in turn.enumerate() {
         let t0 = dt * i as f64;
         least = least.min(closest_on_step(a, b, t0, t0 + dt, other).distance_nm);
         (p, turn_steps) = (b, i + 1);
@@ -125,7 +129,9 @@ pub fn least_distance_nm(
 
 /// The steps of own ship's turn from `from_course_deg` onto `course_deg` at her largest
 /// rate, each from its start to its end (none without a turn limit: she turns within the
-/// next step, or when the course is reached already).
+/// next step, or when the course is reached already). As many as the turn takes, which
+/// for a ship that turns a hair a step is more than any loop can run: bound it
+/// (`Iterator::take`) by the time that matters.
 pub fn turn_steps_of(
     from: Vec2,
     from_course_deg: f64,
@@ -210,6 +216,26 @@ mod tests {
         step_s: 30.0,
         max_turn_deg: None,
     };
+
+    #[test]
+    fn a_ship_that_turns_a_hair_a_step_is_stepped_only_within_the_horizon() {
+        // At 1e-300° a step the turn onto 90° takes more steps than any loop can run (a
+        // fuzzed scenario with max_turn_rate = 1e-320 ran for ever). Within the horizon
+        // she sails north, straight into the ship coming south 5 Nm ahead: they meet at
+        // 15 min, 2.5 Nm on.
+        let m = Motion {
+            max_turn_deg: Some(1e-300),
+            ..FAST
+        };
+        let other = Mover::from_course(Vec2::new(0.0, 5.0), 180.0, 10.0);
+        let got = least_distance_nm(Vec2::ZERO, 0.0, 90.0, &m, &other, 1800.0).unwrap();
+        assert!(got < 1e-9, "{got}");
+        let steps = turn_steps_of(Vec2::ZERO, 0.0, 90.0, &m)
+            .take(3)
+            .last()
+            .unwrap();
+        assert!((steps.1.y - 3.0 * m.step_nm()).abs() < 1e-12, "{steps:?}");
+    }
 
     #[test]
     fn least_distance_matches_dense_sampling() {
