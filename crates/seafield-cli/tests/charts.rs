@@ -377,6 +377,22 @@ fn bad_charts_are_one_line_naming_the_file_and_feature() {
             "seafield: c.geojson: features[0]: outer ring has 3 positions: a ring needs at least 4 (3 corners and the first repeated)",
         ),
         (
+            "a position of one number",
+            collection(&[feature(
+                "{\"type\": \"Polygon\", \"coordinates\": [[[5, 60], [5.1], [5.1, 60.1], [5, 60]]]}",
+                "",
+            )]),
+            "seafield: c.geojson: features[0]: outer ring, position 1: a position needs [lon, lat], found 1 number",
+        ),
+        (
+            "an empty point",
+            collection(&[feature(
+                "{\"type\": \"Point\", \"coordinates\": []}",
+                "\"radius_nm\": 0.5",
+            )]),
+            "seafield: c.geojson: features[0]: not a valid GeoJSON Feature: A position must contain two or more elements, but got `0`",
+        ),
+        (
             "empty polygon",
             collection(&[feature("{\"type\": \"Polygon\", \"coordinates\": []}", "")]),
             "seafield: c.geojson: features[0]: a polygon needs an outer ring (it has none)",

@@ -497,7 +497,13 @@ fn check_line(
 }
 
 fn check_position(p: &geojson::Position) -> Result<(), String> {
-    let (lon, lat) = (p[0], p[1]);
+    let &[lon, lat, ..] = p.as_slice() else {
+        return Err(format!(
+            "a position needs [lon, lat], found {} number{}",
+            p.as_slice().len(),
+            if p.as_slice().len() == 1 { "" } else { "s" }
+        ));
+    };
     let shown = || {
         format!(
             "[{}, {}]",
