@@ -170,3 +170,18 @@ fn a_stall_among_a_few_dozen_obstacles_follows_the_global_guide_to_the_goal() {
         );
     }
 }
+
+#[test]
+fn a_field_that_turns_the_ship_round_in_circles_makes_a_stall() {
+    // In a pocket between circles the field turned a ship without a turn limit by 120° to
+    // 180° a step one way, with calm 5° steps between (no chattering step by the
+    // definition): 1 860° of turning and 28.3 Nm for a shortest safe path of 23.6 Nm. A
+    // net turn of 270° within a stall window is now a stall, and the guide takes over.
+    let (chatter, turning, reference) =
+        turning_of(Category::CircleField, 3_071_519_742_919_767_751);
+    assert_eq!(chatter, 0);
+    assert!(
+        turning <= 2.0 * reference,
+        "{turning}° against {reference}°"
+    );
+}

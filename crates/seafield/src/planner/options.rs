@@ -119,6 +119,10 @@ pub struct PlannerOptions {
     /// over (0: never). Default 2 (a turn out, one back and out again; a single turn out
     /// and back round an obstacle is sailed on).
     pub wobble_reversals: usize,
+    /// A net turn of at least this much within [`PlannerOptions::wobble_window`] steps,
+    /// while the field steers, makes a stall: the field is turning the ship round in
+    /// circles in a pocket, and the guide takes over (0: never), degrees. Default 360.
+    pub circling_turn_deg: f64,
     /// The steering for vessels.
     pub traffic: TrafficParams,
 }
@@ -149,6 +153,7 @@ impl Default for PlannerOptions {
             reversal_turn_deg: 0.0,
             wobble_window: 12,
             wobble_reversals: 2,
+            circling_turn_deg: 270.0,
             traffic: TrafficParams::default(),
         }
     }

@@ -53,10 +53,13 @@ impl Steps<'_, '_> {
     /// count: the calmed reversals of [`Steps::calmed`] are still a swing). Koren and
     /// Borenstein's oscillation between close obstacles and in narrow passages: the field
     /// alone will not settle, so it is a stall, and the guide takes the ship through.
+    /// So is a field that turns the ship round in circles: a net turn of at least
+    /// [`PlannerOptions::circling_turn_deg`] within the same window (in a pocket between
+    /// circles, turns of 120–180° one way with calm 5° steps between).
     /// Only in the field's own mode: a guide is followed on.
     pub(super) fn wobbling(&self) -> bool {
         let o = &self.planner.options;
-        if !matches!(self.mode, Mode::Field) || o.wobble_reversals == 0 {
+        if !matches!(self.mode, Mode::Field) {
             return false;
         }
         let n = self.pending.len();
@@ -73,7 +76,13 @@ impl Steps<'_, '_> {
             }
             side = t.signum();
         }
-        reversals >= o.wobble_reversals
+        let swinging = o.wobble_reversals > 0 && reversals >= o.wobble_reversals;
+        let cw = self.planner.stall_window.min(n.saturating_sub(1));
+        let net: f64 = (n - cw..n)
+            .map(|k| turn_deg(self.pending[k - 1].course_deg, self.pending[k].course_deg))
+            .sum();
+        let circling = o.circling_turn_deg > 0.0 && net.abs() >= o.circling_turn_deg;
+        swinging || circling
     }
 
     /// Makes sure the start-to-goal guide is known; false (and the outcome set to
