@@ -662,6 +662,43 @@ fn the_bergen_example_is_reached_and_keeps_off_the_land() {
     assert!(least >= safety, "{least} < {safety}");
 }
 
+/// A turn-limited ship through the narrows of a real archipelago (tests/data: Chile's
+/// Chonos islands, 81 polygons). At her first stall the global guide's path was followed
+/// with settled turns, which missed the narrows; the next path, with settled turns again,
+/// missed them too, and the third went round the islands: 33.06 Nm against a shortest
+/// safe path of 21.09. A path out of a stall on a guide's path is now turned in full:
+/// 21.04 Nm. Found by a check of 150 real-coast routes against an independent program.
+#[test]
+fn a_turn_limited_ship_takes_the_narrows_of_an_archipelago() {
+    let data = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data");
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("r.json");
+    let r = run_in(
+        &data,
+        &["plan", "chonos-narrows.toml", "-o", out.to_str().unwrap()],
+    );
+    assert_eq!(r.code, 0, "{}{}", r.stdout, r.stderr);
+    let report = read_json(&out);
+    assert_eq!(report["status"], "reached");
+    let ratio = report["length_ratio"].as_f64().unwrap();
+    assert!(ratio < 1.1, "length ratio {ratio}");
+    let file = seafield_io::read_scenario_file(&data.join("chonos-narrows.toml")).unwrap();
+    let safety = file.scenario.planner.safety_distance_nm;
+    let least = file
+        .scenario
+        .obstacles
+        .iter()
+        .filter_map(|o| match o {
+            seafield::Obstacle::Polygon(p) => {
+                Some(p.vertices().iter().map(|v| (v.x, v.y)).collect::<Vec<_>>())
+            }
+            _ => None,
+        })
+        .map(|ring| route_distance_to(&report, &ring))
+        .fold(f64::INFINITY, f64::min);
+    assert!(least >= safety, "{least} < {safety}");
+}
+
 /// An island 9 Nm east of the route (5.3° E at 60.05° N).
 fn island_to_the_east() -> String {
     island(5.3, 60.05, 5.31, 60.052, true)

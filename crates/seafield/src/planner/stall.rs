@@ -239,10 +239,11 @@ impl Steps<'_, '_> {
         });
         self.mode = match cfg.escape {
             EscapeStrategy::Guide | EscapeStrategy::None => match path {
-                // Settled turns onto it, unless the ship stalled near here before: then
-                // they may be what missed a bend there (a channel at 14°/min was missed
-                // three times), and the path's turns are made in full.
-                Some(path) => pl.guide_mode(path, within, !repeat),
+                // Settled turns onto it, unless the ship stalled near here before or on a
+                // guide's path: then they may be what missed a bend there (a channel at
+                // 14°/min was missed three times; a fjord's narrows twice, and the third
+                // path went round the islands), and the path's turns are made in full.
+                Some(path) => pl.guide_mode(path, within, !repeat && following.is_none()),
                 None => Mode::Field,
             },
             EscapeStrategy::WallFollow => {
