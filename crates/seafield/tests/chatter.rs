@@ -185,3 +185,38 @@ fn a_field_that_turns_the_ship_round_in_circles_makes_a_stall() {
         "{turning}° against {reference}°"
     );
 }
+
+/// Plans the generated scenario; returns the route's length and the shortest safe path's,
+/// Nm.
+fn lengths_of(category: Category, seed: u64) -> (f64, f64) {
+    let g = generate(category, seed);
+    let planner = Planner::new(&g.scenario).expect("valid");
+    let mut plan = planner.plan();
+    assert!(plan.outcome.is_reached(), "{:?}", plan.outcome);
+    planner.fill_guide(&mut plan);
+    let length = |p: &[seafield::Vec2]| p.windows(2).map(|w| w[0].distance(w[1])).sum::<f64>();
+    let route: Vec<seafield::Vec2> = plan.points.iter().map(|p| p.position).collect();
+    (
+        length(&route),
+        length(plan.guide.as_deref().expect("a guide")),
+    )
+}
+
+#[test]
+fn a_ship_without_a_turn_limit_takes_no_wide_detour_out_of_a_stall() {
+    // The stall's guide took the path with room to spare (half a step more clearance)
+    // unless it was 1.25 times the exact one plus 1 Nm: 26.9 Nm for a shortest safe path
+    // of 21.1 in a circle field, 17.2 for 13.7 beside a V trap, sailed to the goal once
+    // the global guide answered. A ship without a turn limit needs the room only to cut
+    // corners: for her the wide path must now be within 1.02 times the exact one.
+    for (category, seed) in [
+        (Category::CircleField, 16_724_916_510_853_634_470),
+        (Category::VTrap, 14_056_348_988_736_336_315),
+    ] {
+        let (route, shortest) = lengths_of(category, seed);
+        assert!(
+            route <= 1.02 * shortest,
+            "{category:?}: {route} Nm against {shortest} Nm"
+        );
+    }
+}

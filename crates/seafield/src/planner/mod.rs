@@ -302,7 +302,11 @@ impl<'a> Planner<'a> {
         Guides {
             safety_nm: s,
             length_scale: self.length_scale,
-            wide_detour: self.options.wide_detour,
+            wide_detour: if self.orbit_radius_nm > 0.0 {
+                self.options.wide_detour
+            } else {
+                self.options.wide_detour_unlimited
+            },
             chart,
             levels: clearances
                 .into_iter()
@@ -552,7 +556,8 @@ impl<'a> Planner<'a> {
 /// Which guide level a path should come from.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Prefer {
-    /// The wide level unless its path is a long way round ([`PlannerOptions::wide_detour`]).
+    /// The wide level unless its path is a long way round ([`PlannerOptions::wide_detour`],
+    /// [`PlannerOptions::wide_detour_unlimited`]).
     Auto,
     /// The wide level whenever it has a path.
     Wide,
@@ -582,7 +587,8 @@ struct Guides<'a> {
     safety_nm: f64,
     /// The scenario's `length_scale`, for the wide guide's detour.
     length_scale: f64,
-    /// [`PlannerOptions::wide_detour`].
+    /// [`PlannerOptions::wide_detour`], or [`PlannerOptions::wide_detour_unlimited`] for a
+    /// ship without a turn limit.
     wide_detour: f64,
     chart: GuideChart<'a>,
     levels: Vec<(f64, std::sync::OnceLock<Guide<'a>>)>,

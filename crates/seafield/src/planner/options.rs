@@ -26,9 +26,15 @@ pub struct PlannerOptions {
     pub local_escapes: usize,
     /// Stall escapes allowed in one plan before it ends as stuck. Default 200.
     pub max_escapes: usize,
-    /// The wide guide's path (with room to turn) is taken unless it is this many times
-    /// longer than the exact one (plus 1 Nm). Default 1.25.
+    /// A turn-limited ship's wide guide's path (with a turning radius more clearance, room
+    /// to turn) is taken unless it is this many times longer than the exact one (plus
+    /// 1 Nm). Default 1.25.
     pub wide_detour: f64,
+    /// The same for a ship without a turn limit, whose wide guide has only half a step
+    /// more clearance, so that its corners can be cut: she needs no room to turn, and the
+    /// global guide's path is sailed to the goal (with 1.25, 59 routes of `bench --random
+    /// 10000 --seed 1` were 6–29 % longer than with this). Default 1.02.
+    pub wide_detour_unlimited: f64,
     /// Fraction of the safety distance the narrowest guide gives up, so that a route point
     /// at exactly the safety distance is never inside its inflated shapes; its
     /// "unreachable" is the proof that no route keeps the safety distance. Default 2e-3.
@@ -135,6 +141,7 @@ impl Default for PlannerOptions {
             local_escapes: 100,
             max_escapes: 200,
             wide_detour: 1.25,
+            wide_detour_unlimited: 1.02,
             guide_slack: 2e-3,
             straight_run_nm: 8.0,
             local_radius_min_nm: 12.0,
