@@ -636,6 +636,15 @@ fn the_bergen_example_is_reached_and_keeps_off_the_land() {
     let file =
         seafield_io::read_scenario_file(&root.join("examples/geo/bergen-hjeltefjorden.toml"))
             .unwrap();
+    let (polygons, least, safety) = land_clearance(&file, &report);
+    assert!(polygons > 200, "{polygons}");
+    assert!(least >= safety, "{least} < {safety}");
+}
+
+/// The number of the scenario's polygons (its chart's land, as loaded), the route's least
+/// distance to them (brute force over every ring, independent of the planner's index) and
+/// the safety distance as written.
+fn land_clearance(file: &seafield_io::ScenarioFile, report: &Value) -> (usize, f64, f64) {
     let safety = file
         .framed
         .as_ref()
@@ -654,12 +663,11 @@ fn the_bergen_example_is_reached_and_keeps_off_the_land() {
             _ => None,
         })
         .collect();
-    assert!(polygons.len() > 200, "{}", polygons.len());
     let least = polygons
         .iter()
-        .map(|ring| route_distance_to(&report, ring))
+        .map(|ring| route_distance_to(report, ring))
         .fold(f64::INFINITY, f64::min);
-    assert!(least >= safety, "{least} < {safety}");
+    (polygons.len(), least, safety)
 }
 
 /// A turn-limited ship through the narrows of a real archipelago (tests/data: Chile's
@@ -683,19 +691,8 @@ fn a_turn_limited_ship_takes_the_narrows_of_an_archipelago() {
     let ratio = report["length_ratio"].as_f64().unwrap();
     assert!(ratio < 1.1, "length ratio {ratio}");
     let file = seafield_io::read_scenario_file(&data.join("chonos-narrows.toml")).unwrap();
-    let safety = file.scenario.planner.safety_distance_nm;
-    let least = file
-        .scenario
-        .obstacles
-        .iter()
-        .filter_map(|o| match o {
-            seafield::Obstacle::Polygon(p) => {
-                Some(p.vertices().iter().map(|v| (v.x, v.y)).collect::<Vec<_>>())
-            }
-            _ => None,
-        })
-        .map(|ring| route_distance_to(&report, &ring))
-        .fold(f64::INFINITY, f64::min);
+    let (polygons, least, safety) = land_clearance(&file, &report);
+    assert!(polygons > 50, "{polygons}");
     assert!(least >= safety, "{least} < {safety}");
 }
 
