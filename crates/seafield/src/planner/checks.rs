@@ -182,16 +182,18 @@ impl Steps<'_, '_> {
     /// limit), or straight on, that is admissible and does leave that step (a step of at
     /// most 5° leaves any), or for a turn-limited ship by a turn the other way that is calm
     /// and leaves that step; it is kept when none does: every step taken is still
-    /// admissible, the look-ahead only chooses among them. Not for a turn-limited ship
-    /// following a guide from the start (a path out of a stall is settled too).
+    /// admissible, the look-ahead only chooses among them. Not for a turn-limited ship on
+    /// a guide's path whose turns are made in full (`out_of_stall` false: see
+    /// [`Mode::Guide`]).
     pub(super) fn settled(&self, found: Option<(f64, Vec2)>) -> Option<(f64, Vec2)> {
         let (course, to) = found?;
         let turn = turn_deg(self.course_deg, course);
-        // A turn-limited ship on a guide followed from the start makes the turns its path
-        // asks for in full: the path's bends and passages are planned with the room to
-        // turn, and a smaller turn there can cost the bend (a channel bend at 14°/min was
-        // missed). A path out of a stall is joined from wherever the field left the
-        // ship: turning onto it in full overshot it (a reversal right after).
+        // A turn-limited ship on a guide followed from the start (or again after a stall
+        // on one) makes the turns its path asks for in full: the path's bends and
+        // passages are planned with the room to turn, and a smaller turn there can cost
+        // the bend (a channel bend at 14°/min was missed). A path out of a stall in the
+        // field is joined from wherever the field left the ship: turning onto it in full
+        // overshot it (a reversal right after).
         if self.planner.max_turn_deg.is_some()
             && matches!(
                 self.mode,

@@ -673,9 +673,11 @@ enum Mode {
         progress_nm: f64,
         /// For a local guide: back to the field once this far from this point.
         leave: Option<(Vec2, f64)>,
-        /// The path is an escape's out of a stall (not the first near an earlier one),
-        /// joined from wherever the field left the ship: a turn-limited ship's turns onto
-        /// it are settled ([`Steps::settled`]).
+        /// The path is an escape's out of a stall in the field (not near an earlier
+        /// escape), joined from wherever the field left the ship: a turn-limited ship's
+        /// turns onto it are settled ([`Steps::settled`]). False for a path followed from
+        /// the start, after a manoeuvre, or out of a stall on a guide's path: its turns
+        /// are made in full.
         out_of_stall: bool,
         /// The path's narrow passages, where the ship steps exactly along the path.
         exact: Vec<Passage>,

@@ -60,7 +60,7 @@ pub struct PlannerOptions {
     /// Among a few dozen circles the local guide holds them all, and the field that took
     /// over where its path ended turned the routes 1.8 times as much as their shortest
     /// safe paths (`bench --random 10000 --seed 1`, from the start); with the global
-    /// guide, 1.5 times, and the dense fields plan faster. Default 0.125.
+    /// guide, 1.53 times, and the dense fields plan faster. Default 0.125.
     pub local_guide_max_share: f64,
     /// A local guide takes an obstacle of more edges than this as the lines of its edges
     /// near the stall, not whole (a stall beside a coast must not copy the coast).
@@ -125,9 +125,11 @@ pub struct PlannerOptions {
     /// over (0: never). Default 2 (a turn out, one back and out again; a single turn out
     /// and back round an obstacle is sailed on).
     pub wobble_reversals: usize,
-    /// A net turn of at least this much within [`PlannerOptions::wobble_window`] steps,
-    /// while the field steers, makes a stall: the field is turning the ship round in
-    /// circles in a pocket, and the guide takes over (0: never), degrees. Default 360.
+    /// A net turn of at least this much within a stall window (three detection ranges'
+    /// steps, 20 to 400), while the field steers, makes a stall: the field is turning the
+    /// ship round in circles in a pocket, and the guide takes over (0: never), degrees.
+    /// Default 270 (`bench --random 10000 --seed 1`: turning from the start 1.505 times
+    /// the shortest path's with 360, 1.5005 with 270).
     pub circling_turn_deg: f64,
     /// The steering for vessels.
     pub traffic: TrafficParams,

@@ -54,7 +54,7 @@ impl Steps<'_, '_> {
     /// Borenstein's oscillation between close obstacles and in narrow passages: the field
     /// alone will not settle, so it is a stall, and the guide takes the ship through.
     /// So is a field that turns the ship round in circles: a net turn of at least
-    /// [`PlannerOptions::circling_turn_deg`] within the same window (in a pocket between
+    /// [`PlannerOptions::circling_turn_deg`] within a stall window (in a pocket between
     /// circles, turns of 120–180° one way with calm 5° steps between).
     /// Only in the field's own mode: a guide is followed on.
     pub(super) fn wobbling(&self) -> bool {
