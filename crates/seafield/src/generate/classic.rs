@@ -13,7 +13,7 @@ use crate::obstacle::{Obstacle, Polygon};
 
 /// The smallest width of a generated channel beyond twice the safety distance, Nm: more
 /// than 1.5 cells (the conservative grid's loss on both banks) plus a diagonal cell, at
-/// the cell sizes [`generation_cell_nm`] chooses.
+/// the cell sizes [`super::generation_cell_nm`] chooses.
 const CHANNEL_MIN_EXCESS_NM: f64 = 0.45;
 
 /// Widest gap of an enclosure is twice the safety distance less this, Nm.

@@ -754,8 +754,8 @@ pub struct Steps<'p, 'a> {
     t_s: f64,
     step: usize,
     /// Points not yet handed out: a stall can still cut them (the withdrawal), so the
-    /// last `HISTORY_WINDOWS * stall_window + 1` points wait here. The last one is the
-    /// ship's state.
+    /// last `history_windows * stall_window + 1` points
+    /// ([`PlannerOptions::history_windows`]) wait here. The last one is the ship's state.
     pending: VecDeque<TrajectoryPoint>,
     /// The course of the last point handed out, degrees: the turn into the first pending
     /// point is against it ([`Steps::last_turn_deg`] after a withdrawal to that point).

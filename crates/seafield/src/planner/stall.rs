@@ -325,7 +325,7 @@ impl Steps<'_, '_> {
     /// area of obstacles", so a stall leaves no dead end in the returned route.
     ///
     /// This finds the point to go back to, [`Steps::withdraw_to`] goes there: the earliest
-    /// point still pending (at most [`HISTORY_WINDOWS`] stall windows back), within
+    /// point still pending (at most [`PlannerOptions::history_windows`] stall windows back), within
     /// `within` of the stall point when given. Going back as far as possible costs nothing:
     /// the shortest safe path from an earlier point of the route is never longer than the
     /// route from there to any later point plus the shortest path on from that point
