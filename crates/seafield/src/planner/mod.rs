@@ -202,6 +202,15 @@ impl<'a> Planner<'a> {
         })
     }
 
+    /// The guide for a stall at `center`: the local one ([`Planner::local_guide`]), or the
+    /// global one where that would hold too much of the chart.
+    fn stall_guide(&self, center: Vec2) -> StallGuide<'_, 'a> {
+        match self.local_guide(center) {
+            Some(local) => StallGuide::Local(local),
+            None => StallGuide::Global(self.escape_guide()),
+        }
+    }
+
     /// The guide over the obstacles within the local radius of `center`: cheap to build
     /// among thousands of obstacles, and enough to get out of the trap at hand. `None`
     /// when it would hold more than [`PlannerOptions::local_guide_max_share`] of them: it
@@ -550,6 +559,30 @@ impl<'a> Planner<'a> {
 
     fn safety_nm(&self) -> f64 {
         self.scenario.planner.safety_distance_nm
+    }
+}
+
+/// A stall's guide: one built over the obstacles near it, or the global one the plan keeps
+/// ([`Planner::escape_guide`]).
+enum StallGuide<'p, 'a> {
+    Local(Guides<'a>),
+    Global(&'p Guides<'a>),
+}
+
+impl StallGuide<'_, '_> {
+    fn is_local(&self) -> bool {
+        matches!(self, StallGuide::Local(_))
+    }
+}
+
+impl<'a> std::ops::Deref for StallGuide<'_, 'a> {
+    type Target = Guides<'a>;
+
+    fn deref(&self) -> &Guides<'a> {
+        match self {
+            StallGuide::Local(g) => g,
+            StallGuide::Global(g) => g,
+        }
     }
 }
 
@@ -982,8 +1015,7 @@ impl<'p, 'a> Steps<'p, 'a> {
                     self.committed_step = self.step;
                     // On along the guide from where the manoeuvre ended: the field is what
                     // led the ship into trouble.
-                    let local = pl.local_guide(self.position);
-                    let guide = local.as_ref().unwrap_or_else(|| pl.escape_guide());
+                    let guide = pl.stall_guide(self.position);
                     self.mode = match guide.path_within(self.position, goal, Prefer::Auto).0 {
                         GuidePath::Path(p) => pl.guide_mode(p, None, false),
                         GuidePath::Unreachable { .. } => Mode::Field,

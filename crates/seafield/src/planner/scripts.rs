@@ -37,9 +37,8 @@ impl Steps<'_, '_> {
             return false;
         }
         let goal = &pl.scenario.goal;
-        let local = pl.local_guide(self.position);
-        let guide = local.as_ref().unwrap_or_else(|| pl.escape_guide());
-        let path = match guide
+        let path = match pl
+            .stall_guide(self.position)
             .path_within(self.position, pl.target, Prefer::Narrow)
             .0
         {

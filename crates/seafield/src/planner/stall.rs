@@ -182,9 +182,12 @@ impl Steps<'_, '_> {
                 || repeat
                 || following.is_some()
                 || self.escapes.len() >= pl.options.local_escapes;
-            let local = if global { None } else { pl.local_guide(stall) };
-            let guide = local.as_ref().unwrap_or_else(|| pl.escape_guide());
-            within = local.is_some().then_some((stall, r / 2.0));
+            let guide = if global {
+                StallGuide::Global(pl.escape_guide())
+            } else {
+                pl.stall_guide(stall)
+            };
+            within = guide.is_local().then_some((stall, r / 2.0));
             // Withdraw only where the guide can take the ship on from. A path from there
             // answers for the stall too (the route joins the two, clear all the way), so
             // the stall's own search is needed only when there is none.
@@ -209,7 +212,7 @@ impl Steps<'_, '_> {
                     }
                 }
             }
-            self.route_proven |= local.is_none();
+            self.route_proven |= !guide.is_local();
         }
         if self.escapes.len() >= pl.options.max_escapes || cfg.escape == EscapeStrategy::None {
             let reason = if cfg.escape == EscapeStrategy::None {
