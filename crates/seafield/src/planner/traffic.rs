@@ -647,11 +647,9 @@ impl Steps<'_, '_> {
         let bound = pl.safety_nm() + pl.slack_nm;
         let mut p = self.position;
         // The turn within the way-out horizon (beyond it, it does not decide this step).
-        let dt = pl.scenario.planner.time_step_s;
-        let within = (pl.options.traffic.way_out_horizon_s / dt).ceil().max(0.0) as usize + 1;
+        let horizon_s = pl.options.traffic.way_out_horizon_s;
         let motion = pl.motion();
-        let turn = manoeuvre::turn_steps_of(p, self.course_deg, course_deg, &motion);
-        for (a, b) in turn.take(within) {
+        for (a, b) in manoeuvre::turn_steps_of(p, self.course_deg, course_deg, &motion, horizon_s) {
             if pl.index.segment_nearest_below(a, b, bound).is_some() {
                 return false;
             }

@@ -103,10 +103,7 @@ pub fn least_distance_nm(
     let mut least = f64::INFINITY;
     let dt = motion.step_s;
     let mut turn_steps = 0;
-    // Steps of the turn beyond the horizon do not matter (a ship that turns a hair a step
-    // would otherwise be stepped through a turn of 10³⁰⁰ steps).
-    let within = (horizon_s / dt).ceil().max(0.0) as usize + 1;
-    let turn = turn_steps_of(from, from_course_deg, course_deg, motion).take(within);
+    let turn = turn_steps_of(from, from_course_deg, course_deg, motion, horizon_s);
     for (i, (a, b)) in turn.enumerate() {
         let t0 = dt * i as f64;
         least = least.min(closest_on_step(a, b, t0, t0 + dt, other).distance_nm);
@@ -129,20 +126,24 @@ pub fn least_distance_nm(
 
 /// The steps of own ship's turn from `from_course_deg` onto `course_deg` at her largest
 /// rate, each from its start to its end (none without a turn limit: she turns within the
-/// next step, or when the course is reached already). As many as the turn takes, which
-/// for a ship that turns a hair a step is more than any loop can run: bound it
-/// (`Iterator::take`) by the time that matters.
+/// next step, or when the course is reached already). Only those that begin within
+/// `horizon_s`: beyond it they do not matter, and a ship that turns a hair a step would
+/// otherwise be stepped through a turn of 10³⁰⁰ steps (a fuzzed `max_turn_rate` of
+/// 1e-320 ran for ever).
 pub fn turn_steps_of(
     from: Vec2,
     from_course_deg: f64,
     course_deg: f64,
     motion: &Motion,
+    horizon_s: f64,
 ) -> impl Iterator<Item = (Vec2, Vec2)> {
     let turn = turn_deg(from_course_deg, course_deg);
     let m = motion.max_turn_deg.unwrap_or(180.0);
+    let within = (horizon_s / motion.step_s).ceil().max(0.0) as usize + 1;
     let steps = motion
         .max_turn_deg
-        .map_or(0, |m| (turn.abs() / m - 1e-9).ceil().max(0.0) as usize);
+        .map_or(0, |m| (turn.abs() / m - 1e-9).ceil().max(0.0) as usize)
+        .min(within);
     let step_nm = motion.step_nm();
     let (mut p, mut c) = (from, from_course_deg);
     (0..steps).map(move |i| {
@@ -230,8 +231,8 @@ mod tests {
         let other = Mover::from_course(Vec2::new(0.0, 5.0), 180.0, 10.0);
         let got = least_distance_nm(Vec2::ZERO, 0.0, 90.0, &m, &other, 1800.0).unwrap();
         assert!(got < 1e-9, "{got}");
-        let steps = turn_steps_of(Vec2::ZERO, 0.0, 90.0, &m)
-            .take(3)
+        // Within 60 s, the steps beginning at 0, 30 and 60 s.
+        let steps = turn_steps_of(Vec2::ZERO, 0.0, 90.0, &m, 60.0)
             .last()
             .unwrap();
         assert!((steps.1.y - 3.0 * m.step_nm()).abs() < 1e-12, "{steps:?}");
