@@ -4,6 +4,7 @@
 
 use seafield::Planner;
 use seafield::generate::{Category, generate};
+use seafield::geometry::polyline_length_nm;
 use seafield::metrics::{chattering_steps, polyline_turning_deg, total_turning_deg};
 
 /// Plans the generated scenario; returns (chattering steps, route turning, shortest safe
@@ -194,11 +195,10 @@ fn lengths_of(category: Category, seed: u64) -> (f64, f64) {
     let mut plan = planner.plan();
     assert!(plan.outcome.is_reached(), "{:?}", plan.outcome);
     planner.fill_guide(&mut plan);
-    let length = |p: &[seafield::Vec2]| p.windows(2).map(|w| w[0].distance(w[1])).sum::<f64>();
     let route: Vec<seafield::Vec2> = plan.points.iter().map(|p| p.position).collect();
     (
-        length(&route),
-        length(plan.guide.as_deref().expect("a guide")),
+        polyline_length_nm(&route),
+        polyline_length_nm(plan.guide.as_deref().expect("a guide")),
     )
 }
 
