@@ -104,11 +104,13 @@ pub fn chattering_steps(points: &[TrajectoryPoint]) -> usize {
         .windows(2)
         .map(|w| turn_deg(w[0].course_deg, w[1].course_deg))
         .collect();
-    turns
-        .windows(2)
-        .filter(|t| t[0].abs() > CHATTER_TURN_DEG && t[1].abs() > CHATTER_TURN_DEG)
-        .filter(|t| t[0].signum() != t[1].signum())
-        .count()
+    turns.windows(2).filter(|t| chatters(t[0], t[1])).count()
+}
+
+/// Whether a step that turns by `next` degrees after one that turned by `last` chatters:
+/// both exceed [`CHATTER_TURN_DEG`] and they have opposite signs.
+pub fn chatters(last: f64, next: f64) -> bool {
+    last.abs() > CHATTER_TURN_DEG && next.abs() > CHATTER_TURN_DEG && last.signum() != next.signum()
 }
 
 /// The route's total turning: the sum of the absolute course changes between its steps
