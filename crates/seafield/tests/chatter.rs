@@ -187,6 +187,47 @@ fn a_field_that_turns_the_ship_round_in_circles_makes_a_stall() {
     );
 }
 
+#[test]
+fn a_corner_of_a_narrow_passage_is_cut_by_its_chord() {
+    // Ships without a turn limit in thin offset gaps (margins of 0.2 to 2 m): at a corner
+    // of the passage's path, the chord that cuts it was refused by the look-ahead (straight
+    // on after it leaves the passage), so the ship turned twice as far, overshot, and
+    // jogged back: one chattering step each. The look-ahead now also accepts the step
+    // along the path after the chord, or the turn going on the same way (either alone
+    // fixes these three).
+    for seed in [
+        12_417_734_878_204_607_322,
+        9_267_070_957_063_384_870,
+        12_965_565_272_496_505_802,
+    ] {
+        let (chatter, _, _) = turning_of(Category::OffsetGap, seed);
+        assert_eq!(chatter, 0, "seed {seed}");
+    }
+}
+
+#[test]
+fn a_reversal_forced_on_a_guide_is_repaired_from_a_step_back() {
+    // A turn-limited ship (37°/min) on a bay's final approach turned hard to port into a
+    // place where only starboard turns were safe: 18.6° to port, then 15.2° to
+    // starboard, and 19.1 Nm. A manoeuvre search from one step back now finds calm steps
+    // along the guide's path: none, and 12.5 Nm.
+    let seed = 9_405_662_856_982_661_468;
+    let (chatter, _, _) = turning_of(Category::Bay, seed);
+    assert_eq!(chatter, 0);
+    let (route, shortest) = lengths_of(Category::Bay, seed);
+    assert!(route < 13.0, "{route} Nm (shortest safe {shortest} Nm)");
+}
+
+#[test]
+fn a_reversal_forced_by_the_field_is_a_stall() {
+    // A turn-limited ship (60°/min) that the field turned 30° a step towards a channel's
+    // wall until only a turn of 18.7° back was safe, with progress all the while (so no
+    // stall by progress). A chattering step in the field is now a stall: the escape cuts
+    // the dead end, and the guide takes the ship on.
+    let (chatter, _, _) = turning_of(Category::Channel, 16_293_827_063_018_594_898);
+    assert_eq!(chatter, 0);
+}
+
 /// Plans the generated scenario; returns the route's length and the shortest safe path's,
 /// Nm.
 fn lengths_of(category: Category, seed: u64) -> (f64, f64) {

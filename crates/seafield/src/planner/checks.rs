@@ -277,32 +277,94 @@ impl Steps<'_, '_> {
         self.planner.segment_safe(b, back)
     }
 
-    /// Whether, after a step to `at` on `course_deg` that turned by `turn`, the step that
-    /// turns back by [`PlannerOptions::reversal_turn_deg`] only is admissible (clear of the
-    /// static obstacles, into a safe state).
+    /// Whether, after a step to `at` on `course_deg` that turned by `turn`, a calm step is
+    /// admissible (clear of the static obstacles, into a safe state): the one that turns
+    /// back by [`PlannerOptions::reversal_turn_deg`] only, one that goes on turning the
+    /// same way ([`Steps::continued_turns`], which [`Steps::calmed`] tries too), or, in a narrow
+    /// passage, the step along its path (round a corner of the path, the chord that cuts
+    /// it is followed by the same turn again).
     fn calm_step_after(&self, at: Vec2, course_deg: f64, turn: f64) -> bool {
         let pl = self.planner;
-        let c = normalize_course_deg(course_deg - turn.signum() * pl.options.reversal_turn_deg);
-        let b = at + course_to_unit(c) * pl.step_nm;
-        pl.segment_safe(at, b) && pl.state_safe(b, c)
+        let clear = |c: f64| {
+            let b = at + course_to_unit(c) * pl.step_nm;
+            pl.segment_safe(at, b) && pl.state_safe(b, c)
+        };
+        let back = normalize_course_deg(course_deg - turn.signum() * pl.options.reversal_turn_deg);
+        if clear(back) {
+            return true;
+        }
+        if let Some(along) = self.passage_course_from(at) {
+            let t = turn_deg(course_deg, along);
+            let within = pl.max_turn_deg.is_none_or(|m| t.abs() <= m);
+            if within && calm_pair(turn, t, pl.options.reversal_turn_deg) && clear(along) {
+                return true;
+            }
+        }
+        self.continued_turns(turn)
+            .any(|t| clear(normalize_course_deg(course_deg + t)))
+    }
+
+    /// Turns that go on the same way as a step that turned by `last` degrees, for a ship
+    /// without a turn limit: half as much, as much and twice as much. None for a
+    /// turn-limited ship, whose turn held on is an orbit: in bend channels it made whole
+    /// circles (1 000° more turning on some routes) where a reversal was shorter.
+    fn continued_turns(&self, last: f64) -> impl Iterator<Item = f64> + use<> {
+        let k: &[f64] = match self.planner.max_turn_deg {
+            Some(_) => &[],
+            None => &[0.5, 1.0, 2.0],
+        };
+        k.iter().map(move |k| (k * last).clamp(-180.0, 180.0))
+    }
+
+    /// On a narrow passage's path ([`Steps::on_passage`]), the course from `at` to the
+    /// path's point one step on (the step that follows it exactly); `None` elsewhere.
+    fn passage_course_from(&self, at: Vec2) -> Option<f64> {
+        let (
+            Some(_),
+            Mode::Guide {
+                path,
+                cum,
+                progress_nm,
+                ..
+            },
+        ) = (self.on_passage, &self.mode)
+        else {
+            return None;
+        };
+        let window = self.planner.projection_window_nm();
+        let (s, _) = project_on_path(path, cum, at, *progress_nm, window);
+        let d = passage::chord_point(path, cum, at, s, self.planner.step_nm) - at;
+        (d.norm() > 0.0).then(|| unit_to_course_deg(d))
     }
 
     /// A step that would reverse a turn of more than [`crate::metrics::CHATTER_TURN_DEG`]
     /// by more than [`PlannerOptions::reversal_turn_deg`] is replaced by the step that turns
     /// by that much only (straight on by default), when that one is admissible: as a rudder
     /// passes amidships before it is put over the other way, and the route does not chatter
-    /// from side to side. Safety first: a reversal that only a sharp turn back makes
-    /// admissible is still taken ([`Steps::settled`] makes that rare).
+    /// from side to side. When it is not, a ship without a turn limit goes on turning the
+    /// same way if she can ([`Steps::continued_turns`]). Safety first: a reversal that only
+    /// a sharp turn back makes admissible is still taken ([`Steps::settled`] makes that
+    /// rare, and the step loop answers it: a stall in the field, a manoeuvre search from a
+    /// step back on a guide, [`Steps::repair_reversal`]).
     pub(super) fn calmed(&self, found: Option<(f64, Vec2)>) -> Option<(f64, Vec2)> {
         let (course, _) = found?;
         let eased = self.eased(course);
         if eased == course {
             return found;
         }
-        match self.admissible(eased).filter(|&b| self.keeps_passage(b)) {
-            Some(to) => Some((eased, to)),
-            None => found,
+        if let Some(to) = self.admissible(eased).filter(|&b| self.keeps_passage(b)) {
+            return Some((eased, to));
         }
+        // Else the turn goes on the same way, if it can (the step before may have been
+        // settled on one such: [`Steps::calm_step_after`]).
+        self.continued_turns(self.last_turn_deg())
+            .find_map(|t| {
+                let c = normalize_course_deg(self.course_deg + t);
+                self.admissible(c)
+                    .filter(|&b| self.keeps_passage(b))
+                    .map(|b| (c, b))
+            })
+            .or(found)
     }
 
     /// `course_deg` when a step onto it is calm ([`Steps::calm`]), else the course that

@@ -829,6 +829,8 @@ pub struct Steps<'p, 'a> {
     /// Manoeuvre searches made so far, and those of them that found nothing.
     maneuvers: usize,
     failed_maneuvers: usize,
+    /// Reversals repaired so far ([`Steps::repair_reversal`]).
+    reversal_repairs: usize,
     /// No withdrawal goes back before this step (the end of the last manoeuvre).
     committed_step: usize,
     /// Whether the last guide path came from the wide level.
@@ -879,6 +881,7 @@ impl<'p, 'a> Steps<'p, 'a> {
             route_proven: false,
             maneuvers: 0,
             failed_maneuvers: 0,
+            reversal_repairs: 0,
             committed_step: 0,
             last_wide: false,
             approach: None,
@@ -1113,6 +1116,15 @@ impl<'p, 'a> Steps<'p, 'a> {
             });
             return;
         };
+        // A reversal forced on a guide's path is repaired from a step back; in the field
+        // it is a stall (Steps::stalled). Not with vessels: going back goes back in time.
+        if pl.vessels.is_empty()
+            && matches!(self.mode, Mode::Guide { .. })
+            && crate::metrics::chatters(self.last_turn_deg(), turn_deg(self.course_deg, course))
+            && self.repair_reversal()
+        {
+            return;
+        }
         self.t_s += s.planner.time_step_s;
         self.take(to, course);
         self.end_escape_if_done();

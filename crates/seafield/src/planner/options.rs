@@ -96,6 +96,15 @@ pub struct PlannerOptions {
     /// The largest turn a step of the manoeuvre search allows a ship without a turn
     /// limit (searched only after a third stall on the guide), degrees. Default 45.
     pub unlimited_search_turn_deg: f64,
+    /// Reversals of a turn that may be repaired by a manoeuvre search from one step back
+    /// ([`super::Steps::repair_reversal`]) in one plan: each costs a guide path and a
+    /// search. Default 8.
+    pub max_reversal_repairs: usize,
+    /// A repair's steps are taken only if they make at least this fraction of their
+    /// length in progress along the guide's path: a search that went round another way
+    /// made a real archipelago's route 13 % longer than the reversal it spared.
+    /// Default 0.8.
+    pub repair_efficiency: f64,
     /// How many legs of a guide's path before and after a narrow gap may be replaced to
     /// enter and leave its mid-line. Default 48.
     pub rejoin_window: usize,
@@ -156,6 +165,8 @@ impl Default for PlannerOptions {
             maneuver_expansions: 50_000,
             maneuver_horizon_nm: 6.0,
             unlimited_search_turn_deg: 45.0,
+            max_reversal_repairs: 8,
+            repair_efficiency: 0.8,
             rejoin_window: 48,
             passage_entry_min: 0.05,
             max_landing_steps: 64,

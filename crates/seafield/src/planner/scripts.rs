@@ -13,7 +13,7 @@ impl Steps<'_, '_> {
     /// along the guide (then the search goes all the way to it).
     pub(super) fn maneuver(&mut self, near_goal_only: bool) -> bool {
         match self.planner.max_turn_deg {
-            Some(turn) => self.maneuver_with(near_goal_only, turn),
+            Some(turn) => self.maneuver_with(near_goal_only, turn, None),
             None => false,
         }
     }
@@ -26,10 +26,91 @@ impl Steps<'_, '_> {
     /// course search does not find step by step.
     pub(super) fn maneuver_unlimited(&mut self) -> bool {
         self.planner.max_turn_deg.is_none()
-            && self.maneuver_with(false, self.planner.options.unlimited_search_turn_deg)
+            && self.maneuver_with(false, self.planner.options.unlimited_search_turn_deg, None)
     }
 
-    fn maneuver_with(&mut self, near_goal_only: bool, turn: f64) -> bool {
+    /// A step that reverses a turn at once (the only admissible courses lie the other way:
+    /// [`Steps::calmed`] could not calm it) is not taken when a manoeuvre search from one
+    /// step back finds calm steps on: the step before had turned the ship into a place
+    /// where only the sharp turn back was left, which a look-ahead of one step
+    /// ([`Steps::settled`]) does not see. The search's steps never reverse a turn at once,
+    /// the first against the turn before it too. True when such steps were found and
+    /// the last step withdrawn; false (nothing changed) when the repairs are used up
+    /// ([`PlannerOptions::max_reversal_repairs`]), the last step cannot be withdrawn, or
+    /// the search finds nothing.
+    pub(super) fn repair_reversal(&mut self) -> bool {
+        let pl = self.planner;
+        if self.reversal_repairs >= pl.options.max_reversal_repairs {
+            return false;
+        }
+        let Some(keep) = self.pending.len().checked_sub(2) else {
+            return false;
+        };
+        if self.withdrawal_point(None).is_none_or(|first| first > keep) {
+            return false;
+        }
+        let turn = pl
+            .max_turn_deg
+            .unwrap_or(pl.options.unlimited_search_turn_deg);
+        let (saved, mode, step) = (
+            *self.pending.back().expect("two points pending"),
+            self.mode.clone(),
+            self.step,
+        );
+        let counts = (self.maneuvers, self.failed_maneuvers);
+        // Along the path being followed, from its point a step back: a fresh guide's path
+        // may go another way round, which the path resumed after would undo.
+        let Mode::Guide { path, .. } = &mode else {
+            return false;
+        };
+        let along = path.clone();
+        self.reversal_repairs += 1;
+        self.withdraw_to(keep);
+        if self.maneuver_with(false, turn, Some(along)) {
+            // Its steps only until the ship is past the reversal, in a safe state with the
+            // rudder amidships (a straight step): then on along the path as before, and
+            // nothing committed, so that a stall may still cut these steps with the dead
+            // end they are in. The whole search (58 steps) left a real archipelago's narrows.
+            if let Mode::Script { steps, then } = &mut self.mode {
+                let mut before = self.course_deg;
+                let end = steps.iter().enumerate().position(|(i, &(c, p))| {
+                    let straight = turn_deg(before, c).abs() <= crate::metrics::CHATTER_TURN_DEG;
+                    before = c;
+                    i >= 1 && straight && pl.state_safe(p, c)
+                });
+                if let Some(end) = end {
+                    steps.truncate(end + 1);
+                }
+                // And only steps that make their way along the path: a search that goes
+                // round another way is longer than the reversal it spares.
+                let efficient = match (&mode, steps.back()) {
+                    (Mode::Guide { path, cum, .. }, Some(&(_, last))) => {
+                        let window = f64::INFINITY;
+                        let from = project_on_path(path, cum, self.position, 0.0, window).0;
+                        let to = project_on_path(path, cum, last, from, window).0;
+                        to - from >= pl.options.repair_efficiency * steps.len() as f64 * pl.step_nm
+                    }
+                    _ => false,
+                };
+                if efficient {
+                    *then = Some(Box::new(mode));
+                    return true;
+                }
+            }
+        }
+        (self.maneuvers, self.failed_maneuvers) = counts;
+        self.pending.push_back(saved);
+        self.position = saved.position;
+        self.course_deg = saved.course_deg;
+        self.t_s = saved.t_s;
+        self.step = step;
+        self.mode = mode;
+        false
+    }
+
+    /// The manoeuvre search with a turn limit of `turn` degrees a step, along `along` or
+    /// else the stall guide's path from here.
+    fn maneuver_with(&mut self, near_goal_only: bool, turn: f64, along: Option<Vec<Vec2>>) -> bool {
         let pl = self.planner;
         if self.maneuvers >= pl.options.max_maneuvers
             || self.failed_maneuvers >= pl.options.max_failed_maneuvers
@@ -37,13 +118,16 @@ impl Steps<'_, '_> {
             return false;
         }
         let goal = &pl.scenario.goal;
-        let path = match pl
-            .stall_guide(self.position)
-            .path_within(self.position, pl.target, Prefer::Narrow)
-            .0
-        {
-            GuidePath::Path(p) => p,
-            GuidePath::Unreachable { .. } => vec![self.position, pl.target],
+        let path = match along {
+            Some(p) => p,
+            None => match pl
+                .stall_guide(self.position)
+                .path_within(self.position, pl.target, Prefer::Narrow)
+                .0
+            {
+                GuidePath::Path(p) => p,
+                GuidePath::Unreachable { .. } => vec![self.position, pl.target],
+            },
         };
         let horizon = match pl.max_turn_deg {
             Some(_) => pl.options.maneuver_horizon_nm * pl.length_scale + 4.0 * pl.orbit_radius_nm,

@@ -11,6 +11,9 @@ impl Steps<'_, '_> {
         if matches!(self.mode, Mode::Wall { .. } | Mode::Random { .. }) {
             return false;
         }
+        if self.field_chattered() {
+            return true;
+        }
         let goal = self.planner.target;
         let d = self.position.distance(goal);
         let progress = match &self.mode {
@@ -83,6 +86,25 @@ impl Steps<'_, '_> {
             .sum();
         let circling = o.circling_turn_deg > 0.0 && net.abs() >= o.circling_turn_deg;
         swinging || circling
+    }
+
+    /// The field's last step chattered ([`crate::metrics::chatters`]): it left the ship no
+    /// calm step ([`Steps::calmed`] found none), only a sharp turn back. A stall, with
+    /// progress or without: the escape cuts the dead end that led there.
+    fn field_chattered(&self) -> bool {
+        let n = self.pending.len();
+        matches!(self.mode, Mode::Field)
+            && n >= 3
+            && crate::metrics::chatters(
+                turn_deg(
+                    self.pending[n - 3].course_deg,
+                    self.pending[n - 2].course_deg,
+                ),
+                turn_deg(
+                    self.pending[n - 2].course_deg,
+                    self.pending[n - 1].course_deg,
+                ),
+            )
     }
 
     /// Makes sure the start-to-goal guide is known; false (and the outcome set to
