@@ -255,6 +255,17 @@ impl Steps<'_, '_> {
     /// ship within half the passage's margin of the path, or where the step back onto the
     /// path is clear ([`Steps::on_passage`]); true outside passages.
     fn keeps_passage(&self, b: Vec2) -> bool {
+        let Some((margin_nm, off_nm, back)) = self.passage_chord(b) else {
+            return true;
+        };
+        // Farther off than half the margin, the step back onto the path must be clear.
+        off_nm <= 0.5 * margin_nm || self.planner.segment_safe(b, back)
+    }
+
+    /// On a narrow passage's path ([`Steps::on_passage`]): its margin, how far `p` is off
+    /// the path, and the path's point one step from `p` (the step that follows it exactly,
+    /// [`passage::chord_point`]), Nm. `None` elsewhere.
+    fn passage_chord(&self, p: Vec2) -> Option<(f64, f64, Vec2)> {
         let (
             Some(margin_nm),
             Mode::Guide {
@@ -265,16 +276,12 @@ impl Steps<'_, '_> {
             },
         ) = (self.on_passage, &self.mode)
         else {
-            return true;
+            return None;
         };
         let window = self.planner.projection_window_nm();
-        let (s, off_nm) = project_on_path(path, cum, b, *progress_nm, window);
-        if off_nm <= 0.5 * margin_nm {
-            return true;
-        }
-        // Farther off, the step back onto the path must be clear.
-        let back = passage::chord_point(path, cum, b, s, self.planner.step_nm);
-        self.planner.segment_safe(b, back)
+        let (s, off_nm) = project_on_path(path, cum, p, *progress_nm, window);
+        let chord = passage::chord_point(path, cum, p, s, self.planner.step_nm);
+        Some((margin_nm, off_nm, chord))
     }
 
     /// Whether, after a step to `at` on `course_deg` that turned by `turn`, a calm step is
@@ -316,24 +323,10 @@ impl Steps<'_, '_> {
         k.iter().map(move |k| (k * last).clamp(-180.0, 180.0))
     }
 
-    /// On a narrow passage's path ([`Steps::on_passage`]), the course from `at` to the
-    /// path's point one step on (the step that follows it exactly); `None` elsewhere.
+    /// On a narrow passage's path, the course from `at` along it ([`Steps::passage_chord`]);
+    /// `None` elsewhere.
     fn passage_course_from(&self, at: Vec2) -> Option<f64> {
-        let (
-            Some(_),
-            Mode::Guide {
-                path,
-                cum,
-                progress_nm,
-                ..
-            },
-        ) = (self.on_passage, &self.mode)
-        else {
-            return None;
-        };
-        let window = self.planner.projection_window_nm();
-        let (s, _) = project_on_path(path, cum, at, *progress_nm, window);
-        let d = passage::chord_point(path, cum, at, s, self.planner.step_nm) - at;
+        let d = self.passage_chord(at)?.2 - at;
         (d.norm() > 0.0).then(|| unit_to_course_deg(d))
     }
 
