@@ -228,6 +228,21 @@ fn a_reversal_forced_by_the_field_is_a_stall() {
     assert_eq!(chatter, 0);
 }
 
+#[test]
+fn a_ship_on_a_guide_turns_back_towards_its_path_rather_than_on_away() {
+    // Dense fields at a 60 s step (0.23 Nm, more than twice the safety distance): going on
+    // turning the same way in place of a reversal took a ship without a turn limit off the
+    // global guide's path until it stalled there three times, stuck. On a guide the
+    // reversal towards the path stands now (the repair from a step back may still answer
+    // it): both reached.
+    for seed in [15_103_731_858_953_505_791, 5_905_238_245_806_446_239] {
+        let mut g = generate(Category::DenseField, seed);
+        g.scenario.planner.time_step_s = 60.0;
+        let plan = Planner::new(&g.scenario).expect("valid").plan();
+        assert!(plan.outcome.is_reached(), "seed {seed}: {:?}", plan.outcome);
+    }
+}
+
 /// Plans the generated scenario; returns the route's length and the shortest safe path's,
 /// Nm.
 fn lengths_of(category: Category, seed: u64) -> (f64, f64) {

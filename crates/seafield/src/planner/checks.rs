@@ -312,13 +312,15 @@ impl Steps<'_, '_> {
     }
 
     /// Turns that go on the same way as a step that turned by `last` degrees, for a ship
-    /// without a turn limit: half as much, as much and twice as much. None for a
-    /// turn-limited ship, whose turn held on is an orbit: in bend channels it made whole
-    /// circles (1 000° more turning on some routes) where a reversal was shorter.
+    /// without a turn limit steered by the field: half as much, as much and twice as much.
+    /// None for a turn-limited ship, whose turn held on is an orbit: in bend channels it
+    /// made whole circles (1 000° more turning on some routes) where a reversal was
+    /// shorter. None on a guide, where the reversal turns back towards the path: going on
+    /// took ships in dense fields at a 60 s step off it until they were stuck.
     fn continued_turns(&self, last: f64) -> impl Iterator<Item = f64> + use<> {
-        let k: &[f64] = match self.planner.max_turn_deg {
-            Some(_) => &[],
-            None => &[0.5, 1.0, 2.0],
+        let k: &[f64] = match (self.planner.max_turn_deg, &self.mode) {
+            (None, Mode::Field) => &[0.5, 1.0, 2.0],
+            _ => &[],
         };
         k.iter().map(move |k| (k * last).clamp(-180.0, 180.0))
     }
