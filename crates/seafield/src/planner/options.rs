@@ -96,9 +96,9 @@ pub struct PlannerOptions {
     /// The largest turn a step of the manoeuvre search allows a ship without a turn
     /// limit (searched only after a third stall on the guide), degrees. Default 45.
     pub unlimited_search_turn_deg: f64,
-    /// Reversals of a turn that may be repaired by a manoeuvre search from one step back
-    /// ([`super::Steps::repair_reversal`]) in one plan: each costs a guide path and a
-    /// search. Default 8.
+    /// Reversals of a turn forced on a guide's path that may be repaired by a manoeuvre
+    /// search from one step back (`Steps::repair_reversal` in the planner) in one plan: each
+    /// costs a search of up to [`PlannerOptions::maneuver_expansions`] states. Default 8.
     pub max_reversal_repairs: usize,
     /// A repair's steps are taken only if they make at least this fraction of their
     /// length in progress along the guide's path: a search that went round another way

@@ -34,10 +34,11 @@ impl Steps<'_, '_> {
     /// step back finds calm steps on: the step before had turned the ship into a place
     /// where only the sharp turn back was left, which a look-ahead of one step
     /// ([`Steps::settled`]) does not see. The search's steps never reverse a turn at once,
-    /// the first against the turn before it too. True when such steps were found and
-    /// the last step withdrawn; false (nothing changed) when the repairs are used up
+    /// the first against the turn before it too. True when such steps were found, make
+    /// their way along the path ([`PlannerOptions::repair_efficiency`]), and the last step
+    /// was withdrawn; false (nothing changed) when the repairs are used up
     /// ([`PlannerOptions::max_reversal_repairs`]), the last step cannot be withdrawn, or
-    /// the search finds nothing.
+    /// the search finds nothing that does.
     pub(super) fn repair_reversal(&mut self) -> bool {
         let pl = self.planner;
         if self.reversal_repairs >= pl.options.max_reversal_repairs {
