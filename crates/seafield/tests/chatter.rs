@@ -243,6 +243,20 @@ fn a_ship_on_a_guide_turns_back_towards_its_path_rather_than_on_away() {
     }
 }
 
+#[test]
+fn a_manoeuvre_ends_on_a_straight_step() {
+    // A turn-limited ship (25°/min) in a bend channel whose manoeuvre search ended on a
+    // turn of 12.7° to port, where the field's next step turned 11.1° to starboard: one
+    // chattering step, which no withdrawal could cut (a manoeuvre's end is committed), and
+    // 27.1 Nm for a shortest safe path of 15.9. Short of the goal a search now ends on a
+    // straight step: none, and 15.8 Nm.
+    let seed = 12_889_123_188_689_425_751;
+    let (chatter, _, _) = turning_of(Category::BendChannel, seed);
+    assert_eq!(chatter, 0);
+    let (route, shortest) = lengths_of(Category::BendChannel, seed);
+    assert!(route < 1.05 * shortest, "{route} Nm against {shortest} Nm");
+}
+
 /// Plans the generated scenario; returns the route's length and the shortest safe path's,
 /// Nm.
 fn lengths_of(category: Category, seed: u64) -> (f64, f64) {

@@ -6,8 +6,9 @@
 //! The search is A* over states (position, course): from each state the ship holds one
 //! of five turns (hard and half to either side, or straight) for a few steps, every step
 //! checked for clearance. States are merged by cell and course bin. It ends at a state
-//! that has made the wanted progress along a guide and is safe by the planner's own test
-//! (an orbit, a straight run to one, or to the goal), or at the goal. What it returns is
+//! that has made the wanted progress along a guide, on a straight step (so that what
+//! steers next cannot reverse its last turn at once), and is safe by the planner's own
+//! test (an orbit, a straight run to one, or to the goal), or at the goal. What it returns is
 //! a sequence of steps, each of exactly one step's length and within the turn limit.
 //!
 //! No step reverses a turn at once ([`super::checks::calm_pair`]): after a step that
@@ -181,9 +182,14 @@ pub(super) fn search(
         cum: &cum,
         step_nm: l,
     };
-    let done = |p: Vec2, c: f64, accept: &mut dyn FnMut(Vec2, f64) -> bool| {
+    // Short of the goal, the search ends on a straight step, so that whatever steers next
+    // cannot reverse its last turn at once.
+    let done = |p: Vec2, c: f64, turn: f64, accept: &mut dyn FnMut(Vec2, f64) -> bool| {
         p.distance(goal) <= target.goal_radius_nm
-            || (wanted < total && project(path, &cum, p).0 >= wanted && accept(p, c))
+            || (wanted < total
+                && turn.abs() <= crate::metrics::CHATTER_TURN_DEG
+                && project(path, &cum, p).0 >= wanted
+                && accept(p, c))
     };
     while let Some(Open { node, .. }) = open.pop() {
         expansions += 1;
@@ -208,7 +214,7 @@ pub(super) fn search(
                     break;
                 }
                 p = q;
-                if done(p, c, &mut accept) {
+                if done(p, c, turn, &mut accept) {
                     finished = Some(k);
                     break;
                 }
