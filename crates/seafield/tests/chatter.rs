@@ -257,6 +257,21 @@ fn a_manoeuvre_ends_on_a_straight_step() {
     assert!(route < 1.05 * shortest, "{route} Nm against {shortest} Nm");
 }
 
+#[test]
+fn a_repair_searches_a_step_at_a_time() {
+    // Turn-limited ships forced to reverse a hard turn on a guide: 39.2° to starboard and
+    // 39.2° back in a circle field (78°/min), 14° and 36° back at micro scale. The
+    // repair's search, holding its turns for three steps, found only an orbit and was
+    // refused; searched a step at a time it finds the calm steps past the reversal.
+    for (category, seed) in [
+        (Category::CircleField, 15_276_939_851_322_105_222),
+        (Category::BoundaryStart, 3_678_103_294_735_343_752),
+    ] {
+        let (chatter, _, _) = turning_of(category, seed);
+        assert_eq!(chatter, 0, "{category:?} #{seed}");
+    }
+}
+
 /// Plans the generated scenario; returns the route's length and the shortest safe path's,
 /// Nm.
 fn lengths_of(category: Category, seed: u64) -> (f64, f64) {

@@ -109,8 +109,9 @@ impl Steps<'_, '_> {
         false
     }
 
-    /// The manoeuvre search with a turn limit of `turn` degrees a step, along `along` or
-    /// else the stall guide's path from here.
+    /// The manoeuvre search with a turn limit of `turn` degrees a step, along `along` (a
+    /// repair's path, searched a step at a time: [`Steps::repair_reversal`]) or else the
+    /// stall guide's path from here.
     fn maneuver_with(&mut self, near_goal_only: bool, turn: f64, along: Option<Vec<Vec2>>) -> bool {
         let pl = self.planner;
         if self.maneuvers >= pl.options.max_maneuvers
@@ -119,6 +120,7 @@ impl Steps<'_, '_> {
             return false;
         }
         let goal = &pl.scenario.goal;
+        let repair = along.is_some();
         let path = match along {
             Some(p) => p,
             None => match pl
@@ -146,8 +148,14 @@ impl Steps<'_, '_> {
         let params = maneuver::SearchParams {
             step_nm: pl.step_nm,
             max_turn_deg: turn,
-            // Coarser for wide turning circles, whose manoeuvres span more steps.
-            hold_steps: ((pl.orbit_radius_nm / (4.0 * pl.step_nm)).ceil() as usize).clamp(3, 12),
+            // Coarser for wide turning circles, whose manoeuvres span more steps; a step at
+            // a time for a repair, which needs the few calm steps past one reversal (turns
+            // held for three steps found only an orbit: circle field #15276939851322105222).
+            hold_steps: if repair {
+                1
+            } else {
+                ((pl.orbit_radius_nm / (4.0 * pl.step_nm)).ceil() as usize).clamp(3, 12)
+            },
             max_expansions: pl.options.maneuver_expansions,
             // Near the goal, to the goal itself: the last part (a bay) is the hard one.
             progress_nm: if total <= 2.0 * horizon {
