@@ -41,6 +41,11 @@ impl Steps<'_, '_> {
     /// the search finds nothing that does.
     pub(super) fn repair_reversal(&mut self) -> bool {
         let pl = self.planner;
+        // Along the path being followed: a fresh guide's path may go another way round,
+        // which the path resumed after would undo.
+        let Mode::Guide { path, .. } = &self.mode else {
+            return false;
+        };
         if self.reversal_repairs >= pl.options.max_reversal_repairs {
             return false;
         }
@@ -50,63 +55,57 @@ impl Steps<'_, '_> {
         if self.withdrawal_point(None).is_none_or(|first| first > keep) {
             return false;
         }
+        let along = path.clone();
         let turn = pl
             .max_turn_deg
             .unwrap_or(pl.options.unlimited_search_turn_deg);
-        let (saved, mode, step) = (
-            *self.pending.back().expect("two points pending"),
-            self.mode.clone(),
-            self.step,
-        );
+        let saved = *self.pending.back().expect("two points pending");
+        let mode = self.mode.clone();
         let counts = (self.maneuvers, self.failed_maneuvers);
-        // Along the path being followed, from its point a step back: a fresh guide's path
-        // may go another way round, which the path resumed after would undo.
-        let Mode::Guide { path, .. } = &mode else {
-            return false;
-        };
-        let along = path.clone();
         self.reversal_repairs += 1;
         self.withdraw_to(keep);
-        if self.maneuver_with(false, turn, Some(along)) {
-            // Its steps only until the ship is past the reversal, in a safe state with the
-            // rudder amidships (a straight step): then on along the path as before, and
-            // nothing committed, so that a stall may still cut these steps with the dead
-            // end they are in. The whole search (58 steps) left a real archipelago's narrows.
-            if let Mode::Script { steps, then } = &mut self.mode {
-                let mut before = self.course_deg;
-                let end = steps.iter().enumerate().position(|(i, &(c, p))| {
-                    let straight = turn_deg(before, c).abs() <= crate::metrics::CHATTER_TURN_DEG;
-                    before = c;
-                    i >= 1 && straight && pl.state_safe(p, c)
-                });
-                if let Some(end) = end {
-                    steps.truncate(end + 1);
-                }
-                // And only steps that make their way along the path: a search that goes
-                // round another way is longer than the reversal it spares.
-                let efficient = match (&mode, steps.back()) {
-                    (Mode::Guide { path, cum, .. }, Some(&(_, last))) => {
-                        let window = f64::INFINITY;
-                        let from = project_on_path(path, cum, self.position, 0.0, window).0;
-                        let to = project_on_path(path, cum, last, from, window).0;
-                        to - from >= pl.options.repair_efficiency * steps.len() as f64 * pl.step_nm
-                    }
-                    _ => false,
-                };
-                if efficient {
-                    *then = Some(Box::new(mode));
-                    return true;
-                }
+        if self.maneuver_with(false, turn, Some(along)) && self.repair_accepted(&mode) {
+            if let Mode::Script { then, .. } = &mut self.mode {
+                *then = Some(Box::new(mode));
             }
+            return true;
         }
+        // Nothing found: the withdrawn step taken again.
         (self.maneuvers, self.failed_maneuvers) = counts;
-        self.pending.push_back(saved);
-        self.position = saved.position;
-        self.course_deg = saved.course_deg;
-        self.t_s = saved.t_s;
-        self.step = step;
         self.mode = mode;
+        self.t_s = saved.t_s;
+        self.take(saved.position, saved.course_deg);
         false
+    }
+
+    /// Cuts a repair's script ([`Steps::repair_reversal`]) to its steps until the ship is
+    /// past the reversal, in a safe state with the rudder amidships (a straight step): then
+    /// on along the path as before (`mode`), with nothing committed, so that a stall may
+    /// still cut these steps with the dead end they are in (the whole search, 58 steps,
+    /// left a real archipelago's narrows). True when what is left makes its way along the
+    /// path ([`PlannerOptions::repair_efficiency`]): a search that goes round another way
+    /// is longer than the reversal it spares.
+    fn repair_accepted(&mut self, mode: &Mode) -> bool {
+        let pl = self.planner;
+        let (Mode::Script { steps, .. }, Mode::Guide { path, cum, .. }) = (&mut self.mode, mode)
+        else {
+            return false;
+        };
+        let mut before = self.course_deg;
+        let end = steps.iter().enumerate().position(|(i, &(c, p))| {
+            let straight = turn_deg(before, c).abs() <= crate::metrics::CHATTER_TURN_DEG;
+            before = c;
+            i >= 1 && straight && pl.state_safe(p, c)
+        });
+        if let Some(end) = end {
+            steps.truncate(end + 1);
+        }
+        let Some(&(_, last)) = steps.back() else {
+            return false;
+        };
+        let from = project_on_path(path, cum, self.position, 0.0, f64::INFINITY).0;
+        let to = project_on_path(path, cum, last, from, f64::INFINITY).0;
+        to - from >= pl.options.repair_efficiency * steps.len() as f64 * pl.step_nm
     }
 
     /// The manoeuvre search with a turn limit of `turn` degrees a step, along `along` (a
