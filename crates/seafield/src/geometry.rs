@@ -205,32 +205,26 @@ pub fn simplify(points: &[Vec2], tolerance_nm: f64, closed: bool) -> Vec<Vec2> {
         return points.to_vec();
     }
     let mut keep = vec![false; n];
-    let mut stack = Vec::new();
     // A ring is walked as the polyline back to its first vertex.
-    let at = |i: usize| points[i % n];
     let last = if closed { n } else { n - 1 };
-    if closed {
-        stack.push((0, n / 2));
-        stack.push((n / 2, n));
-    } else {
-        stack.push((0, last));
-    }
     keep[0] = true;
     keep[if closed { n / 2 } else { n - 1 }] = true;
-    while let Some((i, j)) = stack.pop() {
-        let (a, b) = (at(i), at(j));
-        let mut far = (0.0, 0);
-        for k in i + 1..j {
-            let d = point_segment_distance(at(k), a, b);
-            if d > far.0 {
-                far = (d, k);
-            }
-        }
-        if far.0 > tolerance_nm {
-            keep[far.1] = true;
-            stack.push((i, far.1));
-            stack.push((far.1, j));
-        }
+    if closed && n >= SIMPLIFY_PARALLEL_POINTS {
+        // The two halves of a large ring are independent: one on each of two threads.
+        let (first, second) = keep.split_at_mut(n / 2);
+        std::thread::scope(|threads| {
+            let later =
+                threads.spawn(|| douglas_peucker(points, n / 2, n, tolerance_nm, second, n / 2));
+            douglas_peucker(points, 0, n / 2, tolerance_nm, first, 0);
+            later
+                .join()
+                .unwrap_or_else(|e| std::panic::resume_unwind(e));
+        });
+    } else if closed {
+        douglas_peucker(points, 0, n / 2, tolerance_nm, &mut keep, 0);
+        douglas_peucker(points, n / 2, n, tolerance_nm, &mut keep, 0);
+    } else {
+        douglas_peucker(points, 0, last, tolerance_nm, &mut keep, 0);
     }
     points
         .iter()
@@ -238,6 +232,44 @@ pub fn simplify(points: &[Vec2], tolerance_nm: f64, closed: bool) -> Vec<Vec2> {
         .filter(|(_, k)| **k)
         .map(|(p, _)| *p)
         .collect()
+}
+
+/// Rings of at least this many points are simplified on two threads ([`simplify`]); a
+/// 10⁶-vertex coast's coarse outline took about 80 ms on one.
+pub const SIMPLIFY_PARALLEL_POINTS: usize = 1 << 17;
+
+/// Marks in `keep` (whose entry 0 is point `offset`) the points of the stretch `i..=j` of
+/// `points` (taken modulo its length, a ring's last stretch ending at its first point)
+/// that the Douglas–Peucker simplification keeps, the ends excepted.
+fn douglas_peucker(
+    points: &[Vec2],
+    i: usize,
+    j: usize,
+    tolerance_nm: f64,
+    keep: &mut [bool],
+    offset: usize,
+) {
+    let n = points.len();
+    let at = |i: usize| points[i % n];
+    let mut stack = vec![(i, j)];
+    while let Some((i, j)) = stack.pop() {
+        let (a, b) = (at(i), at(j));
+        // The farthest point by its squared distance: the same order without a square
+        // root per point.
+        let mut far = (0.0, 0);
+        for k in i + 1..j {
+            let p = at(k);
+            let d2 = (p - closest_on_segment(p, a, b)).norm_2();
+            if d2 > far.0 {
+                far = (d2, k);
+            }
+        }
+        if far.0.sqrt() > tolerance_nm {
+            keep[far.1 - offset] = true;
+            stack.push((i, far.1));
+            stack.push((far.1, j));
+        }
+    }
 }
 
 /// True when the closed boxes `lo..hi` and `lo2..hi2` share a point (as an R-tree's
@@ -436,6 +468,43 @@ mod tests {
                         proptest::prop_assert!(a.last() != b.first() && a.first() != b.last());
                     }
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn a_large_ring_simplified_on_two_threads_is_simplified_as_on_one() {
+        // A wobbly circle of more than SIMPLIFY_PARALLEL_POINTS points.
+        let n = SIMPLIFY_PARALLEL_POINTS + 11;
+        let ring: Vec<Vec2> = (0..n)
+            .map(|k| {
+                let t = std::f64::consts::TAU * k as f64 / n as f64;
+                let r = 40.0 + 0.3 * (37.0 * t).sin() + 0.05 * (911.0 * t).cos();
+                Vec2::new(r * t.cos(), r * t.sin())
+            })
+            .collect();
+        let tolerance = 0.02;
+        let got = simplify(&ring, tolerance, true);
+        // The one-thread walk of both halves, the oracle.
+        let mut keep = vec![false; n];
+        keep[0] = true;
+        keep[n / 2] = true;
+        douglas_peucker(&ring, 0, n / 2, tolerance, &mut keep, 0);
+        douglas_peucker(&ring, n / 2, n, tolerance, &mut keep, 0);
+        let want: Vec<Vec2> = ring
+            .iter()
+            .zip(&keep)
+            .filter(|(_, k)| **k)
+            .map(|(p, _)| *p)
+            .collect();
+        assert_eq!(got, want);
+        assert!(got.len() > 100 && got.len() < n / 10, "{}", got.len());
+        // Every point left out is within the tolerance of the chord that replaced it.
+        let kept: Vec<usize> = (0..n).filter(|&k| keep[k]).chain([n]).collect();
+        for w in kept.windows(2) {
+            let (a, b) = (ring[w[0]], ring[w[1] % n]);
+            for p in &ring[w[0] + 1..w[1]] {
+                assert!(point_segment_distance(*p, a, b) <= tolerance);
             }
         }
     }

@@ -227,6 +227,10 @@ impl Polygon {
 /// and 10⁶ vertices.
 pub const CROSSING_CHAIN_EDGES: usize = 8;
 
+/// With at least this many chains (about 130 000 edges), the crossing search runs on two
+/// threads; below it a thread's start costs more than it saves.
+pub const CROSSING_PARALLEL_CHAINS: usize = 16_384;
+
 /// A chain of consecutive edges `start..start + len` of part `part`, with the box of them
 /// all, for the crossing search.
 #[derive(Clone, Copy, Debug)]
@@ -310,61 +314,83 @@ pub(crate) fn first_crossing(
         }
     };
     let tree = rstar::RTree::bulk_load(chains.clone());
-    // The edges of the chain met, with their boxes (computed once per pair of chains).
-    let mut theirs: Vec<(usize, Vec2, Vec2, Vec2, Vec2)> = Vec::with_capacity(CROSSING_CHAIN_EDGES);
-    for c in &chains {
-        let mut best: Option<((usize, usize), (usize, usize))> = None;
-        let r = c.part as usize;
-        let envelope = rstar::RTreeObject::envelope(c);
-        for d in tree.locate_in_envelope_intersecting(&envelope) {
-            if d.id < c.id {
-                continue;
-            }
-            let s = d.part as usize;
-            theirs.clear();
-            for l in d.start as usize..(d.start + d.len) as usize {
-                let (a, b) = edge(s, l);
-                let (lo, hi) = (
-                    Vec2::new(a.x.min(b.x), a.y.min(b.y)),
-                    Vec2::new(a.x.max(b.x), a.y.max(b.y)),
-                );
-                if crate::geometry::boxes_meet(lo, hi, c.lo, c.hi) {
-                    theirs.push((l, a, b, lo, hi));
-                }
-            }
-            for k in c.start as usize..(c.start + c.len) as usize {
-                let (a, b) = edge(r, k);
-                let (lo, hi) = (
-                    Vec2::new(a.x.min(b.x), a.y.min(b.y)),
-                    Vec2::new(a.x.max(b.x), a.y.max(b.y)),
-                );
-                if !crate::geometry::boxes_meet(lo, hi, d.lo, d.hi) {
+    // The first crossing whose lower edge is in one of `chains`, scanned in order.
+    let scan = |chains: &[Chain]| -> Option<((usize, usize), (usize, usize))> {
+        // The edges of the chain met, with their boxes (computed once per pair of chains).
+        let mut theirs: Vec<(usize, Vec2, Vec2, Vec2, Vec2)> =
+            Vec::with_capacity(CROSSING_CHAIN_EDGES);
+        for c in chains {
+            let mut best: Option<((usize, usize), (usize, usize))> = None;
+            let r = c.part as usize;
+            let envelope = rstar::RTreeObject::envelope(c);
+            for d in tree.locate_in_envelope_intersecting(&envelope) {
+                if d.id < c.id {
                     continue;
                 }
-                for &(l, fa, fb, flo, fhi) in &theirs {
-                    // Each pair once, the lower edge first; in one chain, later edges only.
-                    if (s == r && (l <= k || adjacent(r, k, l)))
-                        || !crate::geometry::boxes_meet(lo, hi, flo, fhi)
-                    {
+                let s = d.part as usize;
+                theirs.clear();
+                for l in d.start as usize..(d.start + d.len) as usize {
+                    let (a, b) = edge(s, l);
+                    let (lo, hi) = (
+                        Vec2::new(a.x.min(b.x), a.y.min(b.y)),
+                        Vec2::new(a.x.max(b.x), a.y.max(b.y)),
+                    );
+                    if crate::geometry::boxes_meet(lo, hi, c.lo, c.hi) {
+                        theirs.push((l, a, b, lo, hi));
+                    }
+                }
+                for k in c.start as usize..(c.start + c.len) as usize {
+                    let (a, b) = edge(r, k);
+                    let (lo, hi) = (
+                        Vec2::new(a.x.min(b.x), a.y.min(b.y)),
+                        Vec2::new(a.x.max(b.x), a.y.max(b.y)),
+                    );
+                    if !crate::geometry::boxes_meet(lo, hi, d.lo, d.hi) {
                         continue;
                     }
-                    let pair = ((r, k), (s, l));
-                    if best.is_some_and(|b| b <= pair) {
-                        continue;
-                    }
-                    if crate::geometry::segments_intersect(a, b, fa, fb) {
-                        best = Some(pair);
+                    for &(l, fa, fb, flo, fhi) in &theirs {
+                        // Each pair once, the lower edge first; in one chain, later edges only.
+                        if (s == r && (l <= k || adjacent(r, k, l)))
+                            || !crate::geometry::boxes_meet(lo, hi, flo, fhi)
+                        {
+                            continue;
+                        }
+                        let pair = ((r, k), (s, l));
+                        if best.is_some_and(|b| b <= pair) {
+                            continue;
+                        }
+                        if crate::geometry::segments_intersect(a, b, fa, fb) {
+                            best = Some(pair);
+                        }
                     }
                 }
             }
+            // Every pair whose lower edge is in this chain was compared: a crossing found here
+            // comes before any whose lower edge is in a later chain.
+            if best.is_some() {
+                return best;
+            }
         }
-        // Every pair whose lower edge is in this chain was compared: a crossing found here
-        // comes before any whose lower edge is in a later chain.
-        if best.is_some() {
-            return best;
-        }
+        None
+    };
+    // A large ring's chains in two halves on two threads (the tree is shared, read only):
+    // the first half's crossing, if any, comes before every one of the second's. A
+    // 10⁶-vertex coast's check took 0.10–0.15 s on one thread.
+    let parallel = chains.len() >= CROSSING_PARALLEL_CHAINS
+        && std::thread::available_parallelism().is_ok_and(|n| n.get() > 1);
+    if !parallel {
+        return scan(&chains);
     }
-    None
+    let (first, second) = chains.split_at(chains.len() / 2);
+    std::thread::scope(|threads| {
+        let later = threads.spawn(|| scan(second));
+        let found = scan(first);
+        // A panic in the other half is a bug: passed on, not hidden.
+        let later = later
+            .join()
+            .unwrap_or_else(|e| std::panic::resume_unwind(e));
+        found.or(later)
+    })
 }
 
 /// The edges of an open ring, the closing edge included.
@@ -951,5 +977,37 @@ mod tests {
         assert_eq!(searched, fresh);
         assert_eq!(format!("{searched:?}"), format!("{fresh:?}"));
         assert_eq!(fresh.clone().rings_crossing(), searched.rings_crossing());
+    }
+
+    #[test]
+    fn a_large_ring_searched_in_two_halves_gives_the_first_crossing() {
+        // More chains than CROSSING_PARALLEL_CHAINS: the search runs on two threads.
+        let n = CROSSING_PARALLEL_CHAINS * CROSSING_CHAIN_EDGES + 1000;
+        let circle: Vec<Vec2> = (0..n)
+            .map(|k| {
+                let t = std::f64::consts::TAU * k as f64 / n as f64;
+                Vec2::new(50.0 * t.cos(), 50.0 * t.sin())
+            })
+            .collect();
+        assert_eq!(first_crossing(&[&circle], &[true]), None);
+        // Two neighbours swapped make the edges before and after them cross.
+        let swapped = |ks: &[usize]| {
+            let mut r = circle.clone();
+            for &k in ks {
+                r.swap(k, k + 1);
+            }
+            r
+        };
+        let (early, late) = (100, n - 100);
+        let both = swapped(&[early, late]);
+        assert_eq!(
+            first_crossing(&[&both], &[true]),
+            Some(((0, early - 1), (0, early + 1)))
+        );
+        let second_half_only = swapped(&[late]);
+        assert_eq!(
+            first_crossing(&[&second_half_only], &[true]),
+            Some(((0, late - 1), (0, late + 1)))
+        );
     }
 }
