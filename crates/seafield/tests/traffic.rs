@@ -617,3 +617,42 @@ fn a_stand_on_ship_beside_a_coast_acts_sooner_and_is_not_early() {
     assert_eq!(e.first_alteration.map(|a| a.t_s), Some(1680.0));
     assert!(e.compliance.complied(), "{e:?}");
 }
+
+/// Imazu case 16: two ships crossing from port (own ship stands on) and one from
+/// starboard (she gives way, 30° to starboard). Once that one was past, she turned back to
+/// port for the course she had stood on with, towards the two on her port side while they
+/// still closed (rule 17(c)); the danger came back, she altered away again, five times over
+/// (17.3 Nm for 12). She now stands on with the course she has while the turn back would be
+/// towards them, and every breach left is the conflict of the rules, explained.
+#[test]
+fn a_stand_on_ship_does_not_turn_back_towards_ships_on_her_port_side() {
+    let vessel = |x: f64, y: f64, course_deg: f64| Vessel {
+        position: Vec2::new(x, y),
+        course_deg,
+        speed_kn: 10.0,
+        radius_nm: 0.1,
+    };
+    let mut s = common::scenario(Vec2::new(0.0, 0.0), Vec2::new(0.0, 12.0), vec![]);
+    s.ship.speed_kn = 10.0;
+    s.ship.max_turn_rate_deg_per_min = Some(30.0);
+    s.planner.safety_distance_nm = 0.5;
+    s.planner.detection_range_nm = 1.5;
+    s.planner.time_step_s = 30.0;
+    s.vessels = vec![
+        vessel(-2.946278, 1.220388, 45.0),
+        vessel(-4.166667, 4.166667, 90.0),
+        vessel(4.166667, 4.166667, 270.0),
+    ];
+    let p = planned(&s);
+    for e in &p.encounters[..2] {
+        assert_eq!(
+            e.encounter,
+            seafield::traffic::colregs::Encounter::CrossingStandOn
+        );
+    }
+    assert!(
+        p.encounters[2].compliance.complied(),
+        "{:?}",
+        p.encounters[2]
+    );
+}

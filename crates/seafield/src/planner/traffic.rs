@@ -413,6 +413,52 @@ impl Steps<'_, '_> {
         ruled
     }
 
+    /// With no alteration in force, a stand-on ship goes back to the course she stood on
+    /// with (after an alteration for another ship) — unless that is a turn to port while
+    /// a crossing ship on her port side still closes (rule 17(c)): then she stands on
+    /// with the course she has, when that course is itself no danger (a straight run
+    /// clear of the coast, no vessel within its danger distance on it within the
+    /// horizon). Turning back towards the ship made the danger anew, the next alteration
+    /// turned her away again, and so on (Imazu 16: five alterations, 17.3 Nm for 12).
+    /// Holding a course that was a danger ran a ship into another among islets.
+    fn stand_on_without_turning_towards(&mut self, movers: &[Mover]) {
+        let pl = self.planner;
+        let present = self.course_deg;
+        let own = Mover::from_course(self.position, present, pl.scenario.ship.speed_kn);
+        let towards = |t: &Track, m: &Mover| {
+            matches!(t.phase, Phase::StandOn { course_deg }
+                if t.encounter == Encounter::CrossingStandOn
+                    && turn_deg(present, course_deg) < -crate::traffic::compliance::TURN_STEP_DEG
+                    && cpa(&own, m).tcpa_s > 0.0)
+        };
+        if !self
+            .traffic
+            .tracks
+            .iter()
+            .zip(movers)
+            .any(|(t, m)| towards(t, m))
+        {
+            return;
+        }
+        let danger_margin = pl.options.traffic.danger_margin;
+        let horizon_s = pl.scenario.colregs.horizon_s;
+        let no_danger = self.run_is_clear(present)
+            && pl.vessels.iter().zip(movers).all(|(v, m)| {
+                let danger = (pl.safety_nm() + v.radius_nm) * (1.0 + danger_margin);
+                closest_in_interval(&own, m, 0.0, horizon_s).distance_nm >= danger
+            });
+        if !no_danger {
+            return;
+        }
+        for (t, m) in self.traffic.tracks.iter_mut().zip(movers) {
+            if towards(t, m) {
+                t.phase = Phase::StandOn {
+                    course_deg: present,
+                };
+            }
+        }
+    }
+
     /// The course the encounters followed by [`Steps::traffic_course`] ask for: the
     /// alteration in force (chosen again when it no longer suits), else a stand-on course.
     fn ruled_course(&mut self, movers: &[Mover]) -> Option<f64> {
@@ -426,6 +472,7 @@ impl Steps<'_, '_> {
             .collect();
         if acting.is_empty() {
             self.traffic.action = None;
+            self.stand_on_without_turning_towards(movers);
             return self.traffic.tracks.iter().find_map(|t| match t.phase {
                 Phase::StandOn { course_deg } => Some(course_deg),
                 _ => None,
