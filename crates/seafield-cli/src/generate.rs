@@ -52,7 +52,9 @@ Encounters with other vessels (--encounters N instead of --random N): own ship a
 half of them turn-limited (10-40 deg/min), the goal straight ahead beyond the last
 encounter; each target meets her 12-60 min ahead with a straight-line DCPA below 0.6 of
 the safety distance (a real threat), starts at least safety + its radius + 3 Nm away,
-and is of its class at the start by the collision regulations:
+and is of its class at the start by the collision regulations; together the targets
+leave own ship a way out (a turn at her largest rate onto some course, then held, keeps
+every one at safety + its radius at every moment; checked in open water):
   head-on, crossing-give-way, crossing-stand-on, overtaking (own ship faster),
   being-overtaken (the target faster)                       one target each
   two-ship, three-ship  two or three targets of those classes, drawn at random

@@ -24,6 +24,14 @@
 //! - passes every other target at [`TARGET_SEPARATION_NM`] or more (they do not avoid one
 //!   another; a draw where they would collide is not a realistic picture);
 //!
+//! - and the targets together leave own ship a way out: one manoeuvre from the start —
+//!   turn at her largest rate onto a course (every [`ESCAPE_COURSE_STEP_DEG`], holding
+//!   on included), then hold it — keeps every target at the safety distance plus its
+//!   radius, at every moment, for [`ESCAPE_HORIZON_S`] ([`escapable`]; in open water:
+//!   the islands below are not weighed). Without it a slow, turn-limited ship met by a
+//!   fast one could be run down whatever she did (one in some 20 000 draws): no planner
+//!   could keep the distance, and the encounter would test nothing;
+//!
 //! and, with obstacles, when the 2–5 circles (radius 0.2–1 Nm) keep clear of the straight
 //! track (safety + 0.5 Nm), of the start and the goal (safety + [`super::ENDPOINT_MARGIN_NM`])
 //! and of every target's own track until own ship would arrive (0.3 Nm: no target runs
@@ -45,6 +53,7 @@ use crate::geometry::{Vec2, point_segment_distance};
 use crate::model::{DEFAULT_GOAL_RADIUS_NM, Goal, PlannerConfig, Scenario, Ship, Vessel};
 use crate::traffic::colregs::{self, Encounter, ShipState};
 use crate::traffic::cpa::{Mover, cpa};
+use crate::traffic::manoeuvre;
 use crate::units::{SECONDS_PER_HOUR, course_to_unit, normalize_course_deg};
 
 /// The largest straight-line miss distance of a generated target, as a fraction of the
@@ -69,6 +78,13 @@ pub const SPEED_KN: (f64, f64) = (5.0, 20.0);
 
 /// The turn-rate limit of the half of own ships that have one, degrees per minute.
 pub const TURN_RATE_DEG_PER_MIN: (f64, f64) = (10.0, 40.0);
+
+/// The courses of the way-out witness ([`escapable`]) are this many degrees apart.
+pub const ESCAPE_COURSE_STEP_DEG: f64 = 5.0;
+
+/// How long the way-out witness ([`escapable`]) must keep every target clear, s: beyond
+/// the latest meeting time ([`MEETING_S`]).
+pub const ESCAPE_HORIZON_S: f64 = 2.0 * MEETING_S.1;
 
 /// The seed whose draws are used when none of a seed's draws passes.
 pub const FALLBACK_SEED: u64 = 0;
@@ -261,7 +277,8 @@ pub struct GeneratedEncounter {
     pub seed: u64,
     /// The scenario; it validates.
     pub scenario: Scenario,
-    /// Static ground truth: always [`Feasibility::Feasible`] (proven on the grid).
+    /// Ground truth: always [`Feasibility::Feasible`]: statically, proven on the grid;
+    /// against the targets, a way out in open water ([`escapable`]).
     pub feasibility: Feasibility,
     /// The targets, one per vessel, in order.
     pub targets: Vec<Target>,
@@ -446,6 +463,15 @@ fn draw(rng: &mut Rng, category: EncounterCategory, name: &str) -> Option<(Scena
         targets.push(target);
     }
 
+    if !escapable(
+        &own_state,
+        max_turn_rate_deg_per_min,
+        planner.time_step_s,
+        safety,
+        &vessels,
+    ) {
+        return None;
+    }
     let last_s = targets.iter().map(|t| t.meeting_s).fold(0.0, f64::max);
     let dir = course_to_unit(course_deg);
     let length = speed_kn * last_s / SECONDS_PER_HOUR + rng.range(3.0, 8.0);
@@ -506,6 +532,46 @@ fn draw(rng: &mut Rng, category: EncounterCategory, name: &str) -> Option<(Scena
     Some((scenario, targets))
 }
 
+/// Whether own ship (`own` at t = 0, turning at most `max_turn_rate_deg_per_min`, in steps
+/// of `step_s`) has a way out of the `vessels`: a turn at her largest rate onto one of the
+/// courses [`ESCAPE_COURSE_STEP_DEG`] apart from her own (none, either side, up to 180°),
+/// then that course held, that keeps every vessel at `safety_nm` plus its radius over
+/// [`ESCAPE_HORIZON_S`], each step's closest approach in closed form
+/// ([`manoeuvre::least_distance_nm`]). Static obstacles are not weighed.
+pub fn escapable(
+    own: &ShipState,
+    max_turn_rate_deg_per_min: Option<f64>,
+    step_s: f64,
+    safety_nm: f64,
+    vessels: &[Vessel],
+) -> bool {
+    let motion = manoeuvre::Motion {
+        speed_kn: own.speed_kn,
+        step_s,
+        max_turn_deg: max_turn_rate_deg_per_min.map(|r| r * step_s / 60.0),
+    };
+    let movers: Vec<(Mover, f64)> = vessels
+        .iter()
+        .map(|v| (Mover::from_vessel(v), safety_nm + v.radius_nm))
+        .collect();
+    let n = (180.0 / ESCAPE_COURSE_STEP_DEG).round() as i32;
+    (-n..=n).any(|k| {
+        let course = normalize_course_deg(own.course_deg + k as f64 * ESCAPE_COURSE_STEP_DEG);
+        movers.iter().all(|(m, required)| {
+            let least = manoeuvre::least_distance_nm(
+                own.position,
+                own.course_deg,
+                course,
+                &motion,
+                m,
+                ESCAPE_HORIZON_S,
+            );
+            // None: holding on, the two are opening already: the distance now is the least.
+            least.unwrap_or_else(|| own.position.distance(m.position)) >= *required
+        })
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -551,5 +617,121 @@ mod tests {
                 .count();
             assert!(ok >= 25, "{c}: only {ok} of 40 draws pass");
         }
+    }
+
+    /// Seed 5's crossing ship at 14.9 kn from port against own ship at 5.1 kn turning
+    /// 10.6°/min: the best turn-and-hold manoeuvre keeps 1.009 Nm of the 1.054 Nm required
+    /// (an independent brute force found the same), so it has no way out; the draw now
+    /// made for that seed has one.
+    #[test]
+    fn a_ship_that_could_not_be_kept_clear_of_is_no_longer_drawn() {
+        let own = ShipState {
+            position: Vec2::new(15.3190636293375, -7.625980443181607),
+            course_deg: 335.61114556074006,
+            speed_kn: 5.088552888296879,
+        };
+        let vessel = Vessel {
+            position: Vec2::new(11.048260402944978, -6.317876259853331),
+            course_deg: 96.71976582103781,
+            speed_kn: 14.926886685107778,
+            radius_nm: 0.053957455024804035,
+        };
+        let rate = Some(10.622815583349738);
+        assert!(!escapable(
+            &own,
+            rate,
+            30.0,
+            1.0,
+            std::slice::from_ref(&vessel)
+        ));
+        // Without the turn limit she turns away in time.
+        assert!(escapable(&own, None, 30.0, 1.0, &[vessel]));
+        let g = generate_encounter(
+            EncounterCategory::from_name("crossing-stand-on").unwrap(),
+            5962162799850364094,
+        );
+        let s = &g.scenario;
+        let own = ShipState {
+            position: s.ship.position,
+            course_deg: s.ship.course_deg,
+            speed_kn: s.ship.speed_kn,
+        };
+        assert!(escapable(
+            &own,
+            s.ship.max_turn_rate_deg_per_min,
+            30.0,
+            1.0,
+            &s.vessels
+        ));
+    }
+
+    /// [`escapable`] against a brute force: own ship stepped through each manoeuvre by
+    /// hand, the distance sampled 20 times a step, over random single targets.
+    #[test]
+    fn the_way_out_agrees_with_sampling_every_manoeuvre() {
+        let mut rng = Rng::new(7);
+        let (mut yes, mut no) = (0, 0);
+        for _ in 0..300 {
+            let own = ShipState {
+                position: Vec2::ZERO,
+                course_deg: rng.range(0.0, 360.0),
+                speed_kn: rng.range(5.0, 20.0),
+            };
+            let rate = rng.chance(0.7).then(|| rng.range(5.0, 40.0));
+            // On a collision course: it meets own ship (holding on) after `meet_s`, missing
+            // her by at most half a mile.
+            let (course_deg, speed_kn) = (rng.range(0.0, 360.0), rng.range(0.0, 25.0));
+            let meet_h = rng.range(120.0, 1500.0) / 3600.0;
+            let own_v = course_to_unit(own.course_deg) * own.speed_kn;
+            let w = course_to_unit(course_deg) * speed_kn - own_v;
+            let miss = w
+                .normalized()
+                .map_or(Vec2::ZERO, |u| u.perp() * rng.range(-0.5, 0.5));
+            let vessel = Vessel {
+                position: own_v * meet_h - course_to_unit(course_deg) * speed_kn * meet_h + miss,
+                course_deg,
+                speed_kn,
+                radius_nm: rng.range(0.0, 0.3),
+            };
+            let required = 1.0 + vessel.radius_nm;
+            if vessel.position.norm() < required + 0.05 {
+                continue;
+            }
+            let (step_s, samples) = (30.0, 20);
+            let max_turn = rate.map_or(180.0, |r| r * step_s / 60.0);
+            let step_nm = own.speed_kn * step_s / 3600.0;
+            let m = Mover::from_vessel(&vessel);
+            let mut best = f64::NEG_INFINITY;
+            for k in -36..=36 {
+                let target = own.course_deg + 5.0 * k as f64;
+                let (mut p, mut c, mut least) = (own.position, own.course_deg, f64::INFINITY);
+                let steps = (ESCAPE_HORIZON_S / step_s) as usize;
+                for i in 0..steps {
+                    // Each step turns by at most the limit at its start, then runs straight.
+                    let left = crate::units::turn_deg(c, target);
+                    c += left.signum() * left.abs().min(max_turn);
+                    let q = p + course_to_unit(c) * step_nm;
+                    for j in 0..samples {
+                        let f = j as f64 / samples as f64;
+                        let t = (i as f64 + f) * step_s;
+                        least = least.min((p + (q - p) * f).distance(m.at(t)));
+                    }
+                    p = q;
+                }
+                best = best.max(least - required);
+            }
+            // Sampling can only overestimate the least distance, by a little.
+            if best.abs() < 0.02 {
+                continue;
+            }
+            let got = escapable(&own, rate, step_s, 1.0, std::slice::from_ref(&vessel));
+            assert_eq!(
+                got,
+                best > 0.0,
+                "{own:?} {rate:?} {vessel:?}: sampled {best}"
+            );
+            if got { yes += 1 } else { no += 1 }
+        }
+        assert!(yes > 50 && no > 20, "{yes} {no}");
     }
 }
