@@ -434,7 +434,17 @@ impl<'a> Planner<'a> {
         // The whole guide's narrow answer comes from the safety distance's level whenever
         // that has a path (see `Guides::path_within`); the bounded search builds that
         // level's graph, which the unbounded one after it reuses.
-        let guides = self.guides(self.coarse(GuideChart::from_index_subset(&self.index, wide)));
+        // Every obstacle in the corridor: the escapes' guides over the coarse outline, when a
+        // stall built them, are these very guides (their graphs already made: round a
+        // 10⁶-vertex island the outline and the graph cost as much again).
+        let built;
+        let guides = match self.escape_guide.get() {
+            Some(Some(g)) if wide.len() == self.scenario.obstacles.len() => g,
+            _ => {
+                built = self.guides(self.coarse(GuideChart::from_index_subset(&self.index, wide)));
+                &built
+            }
+        };
         let k = usize::from(guides.levels.len() > 2);
         let (c, level) = &guides.levels[k];
         let at_safety = level.get_or_init(|| Guide::on(guides.chart.clone(), *c));
