@@ -212,14 +212,10 @@ pub fn simplify(points: &[Vec2], tolerance_nm: f64, closed: bool) -> Vec<Vec2> {
     if closed && n >= SIMPLIFY_PARALLEL_POINTS {
         // The two halves of a large ring are independent: one on each of two threads.
         let (first, second) = keep.split_at_mut(n / 2);
-        std::thread::scope(|threads| {
-            let later =
-                threads.spawn(|| douglas_peucker(points, n / 2, n, tolerance_nm, second, n / 2));
-            douglas_peucker(points, 0, n / 2, tolerance_nm, first, 0);
-            later
-                .join()
-                .unwrap_or_else(|e| std::panic::resume_unwind(e));
-        });
+        crate::parallel::join(
+            || douglas_peucker(points, 0, n / 2, tolerance_nm, first, 0),
+            || douglas_peucker(points, n / 2, n, tolerance_nm, second, n / 2),
+        );
     } else if closed {
         douglas_peucker(points, 0, n / 2, tolerance_nm, &mut keep, 0);
         douglas_peucker(points, n / 2, n, tolerance_nm, &mut keep, 0);

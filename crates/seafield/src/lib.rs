@@ -59,6 +59,7 @@ pub mod legs;
 pub mod metrics;
 pub mod model;
 pub mod obstacle;
+mod parallel;
 pub mod plan;
 pub mod planner;
 pub mod traffic;

@@ -376,21 +376,12 @@ pub(crate) fn first_crossing(
     // A large ring's chains in two halves on two threads (the tree is shared, read only):
     // the first half's crossing, if any, comes before every one of the second's. A
     // 10⁶-vertex coast's check took 0.10–0.15 s on one thread.
-    let parallel = chains.len() >= CROSSING_PARALLEL_CHAINS
-        && std::thread::available_parallelism().is_ok_and(|n| n.get() > 1);
-    if !parallel {
+    if chains.len() < CROSSING_PARALLEL_CHAINS {
         return scan(&chains);
     }
     let (first, second) = chains.split_at(chains.len() / 2);
-    std::thread::scope(|threads| {
-        let later = threads.spawn(|| scan(second));
-        let found = scan(first);
-        // A panic in the other half is a bug: passed on, not hidden.
-        let later = later
-            .join()
-            .unwrap_or_else(|e| std::panic::resume_unwind(e));
-        found.or(later)
-    })
+    let (found, later) = crate::parallel::join(|| scan(first), || scan(second));
+    found.or(later)
 }
 
 /// The edges of an open ring, the closing edge included.
