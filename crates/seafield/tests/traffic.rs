@@ -406,6 +406,11 @@ fn generated_encounters_that_once_broke_the_distance_keep_it() {
         // Holding the present course after an alteration for another ship (instead of
         // the stand-on course of the onset) led this one to 0.015 Nm: kept as a guard.
         ("two-ship+obstacles", 1617734294307959012),
+        // Overtaken beside islands, own ship kept a "way out" that ended where she had room
+        // to turn round clear of the faster ship at that moment; the ship came on there, and
+        // a step later there was none: 0.014 Nm inside the distance for 3 steps. A way out
+        // now ends only where the vessels stay clear for the rest of the horizon.
+        ("being-overtaken+obstacles", 5864791610405271765),
     ] {
         let s = generated(category, seed);
         let p = plan(&s).expect("valid scenario");

@@ -8,7 +8,8 @@
 //! state with a **way out**: a manoeuvre — turn at the largest rate onto one of a fan of
 //! courses, then hold it — that keeps the safety distance from the static obstacles and
 //! from every such vessel until each of them is opening, and that ends in a state safe
-//! against the static obstacles, far enough from every vessel to circle there. A step
+//! against the static obstacles, where every vessel stays far enough off for the ship to
+//! circle there for the rest of the horizon. A step
 //! along a way out leaves the rest of it as a way out, so a ship that has one keeps one;
 //! the step loop takes the course the rules or the route ask for when it keeps a way out,
 //! else the nearest one that does, and only when none does the course it would have
@@ -221,8 +222,11 @@ impl Steps<'_, '_> {
         (p, t) = (q, t + run_s);
         // ... and on, in steps of a minute or more, to a state safe against the static
         // obstacles with room to circle (or turn round, without a limit: a step) clear of
-        // every vessel (which only open from here), or, at the horizon, to one safe
-        // against the static obstacles.
+        // every vessel for the rest of the horizon, or, at the horizon, to one safe
+        // against the static obstacles. Clear now is not enough: the vessels open from the
+        // ship sailing on, not from one circling where she is, and a faster ship from
+        // astern came on to where the ship had "room" (being-overtaken+obstacles
+        // #5864791610405271765: no way out a step later, 0.014 Nm inside the distance).
         let room = bound + 2.0 * pl.orbit_radius_nm + pl.step_nm;
         let chunk_s = dt.max(60.0);
         loop {
@@ -232,7 +236,7 @@ impl Steps<'_, '_> {
                     || self
                         .threats
                         .iter()
-                        .all(|&k| pl.vessels[k].clearance_at_nm(p, t) >= room)
+                        .all(|&k| pl.vessels[k].step_clearance_nm(p, p, t, horizon_end) >= room)
                 {
                     return true;
                 }
