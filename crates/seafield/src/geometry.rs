@@ -205,22 +205,23 @@ pub fn simplify(points: &[Vec2], tolerance_nm: f64, closed: bool) -> Vec<Vec2> {
         return points.to_vec();
     }
     let mut keep = vec![false; n];
-    // A ring is walked as the polyline back to its first vertex.
-    let last = if closed { n } else { n - 1 };
     keep[0] = true;
-    keep[if closed { n / 2 } else { n - 1 }] = true;
-    if closed && n >= SIMPLIFY_PARALLEL_POINTS {
-        // The two halves of a large ring are independent: one on each of two threads.
+    if closed {
+        // A ring is walked as two polylines, the second back to its first vertex. They are
+        // independent: a large ring's run on two threads.
+        keep[n / 2] = true;
         let (first, second) = keep.split_at_mut(n / 2);
-        crate::parallel::join(
-            || douglas_peucker(points, 0, n / 2, tolerance_nm, first, 0),
-            || douglas_peucker(points, n / 2, n, tolerance_nm, second, n / 2),
-        );
-    } else if closed {
-        douglas_peucker(points, 0, n / 2, tolerance_nm, &mut keep, 0);
-        douglas_peucker(points, n / 2, n, tolerance_nm, &mut keep, 0);
+        let mut a = move || douglas_peucker(points, 0, n / 2, tolerance_nm, first, 0);
+        let mut b = move || douglas_peucker(points, n / 2, n, tolerance_nm, second, n / 2);
+        if n >= SIMPLIFY_PARALLEL_POINTS {
+            crate::parallel::join(a, b);
+        } else {
+            a();
+            b();
+        }
     } else {
-        douglas_peucker(points, 0, last, tolerance_nm, &mut keep, 0);
+        keep[n - 1] = true;
+        douglas_peucker(points, 0, n - 1, tolerance_nm, &mut keep, 0);
     }
     points
         .iter()
