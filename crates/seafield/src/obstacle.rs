@@ -267,10 +267,7 @@ impl rstar::RTreeObject for Chain {
 /// have boxes that share it). `O(n log n)` for parts whose edges are short beside them (a
 /// coastline); a chain's crossings are all found before the next chain's, so the search
 /// stops at the first chain that has one.
-pub(crate) fn first_crossing(
-    parts: &[&[Vec2]],
-    closed: &[bool],
-) -> Option<((usize, usize), (usize, usize))> {
+pub(crate) fn first_crossing(parts: &[&[Vec2]], closed: &[bool]) -> Option<RingsCrossing> {
     let edge_count = |r: usize| {
         let n = parts[r].len();
         match (closed[r], n) {
@@ -314,64 +311,58 @@ pub(crate) fn first_crossing(
         }
     };
     let tree = rstar::RTree::bulk_load(chains.clone());
-    // The first crossing whose lower edge is in one of `chains`, scanned in order.
-    let scan = |chains: &[Chain]| -> Option<((usize, usize), (usize, usize))> {
-        // The edges of the chain met, with their boxes (computed once per pair of chains).
-        let mut theirs: Vec<(usize, Vec2, Vec2, Vec2, Vec2)> =
-            Vec::with_capacity(CROSSING_CHAIN_EDGES);
-        for c in chains {
-            let mut best: Option<((usize, usize), (usize, usize))> = None;
-            let r = c.part as usize;
-            let envelope = rstar::RTreeObject::envelope(c);
-            for d in tree.locate_in_envelope_intersecting(&envelope) {
-                if d.id < c.id {
+    let edge_box = |a: Vec2, b: Vec2| {
+        (
+            Vec2::new(a.x.min(b.x), a.y.min(b.y)),
+            Vec2::new(a.x.max(b.x), a.y.max(b.y)),
+        )
+    };
+    // The first crossing whose lower edge is in chain `c`: every pair with an edge of `c`
+    // and one of the same or a later chain is compared. `theirs` holds the edges of the
+    // chain met that meet `c`'s box, with their boxes (computed once per pair of chains).
+    let chain_crossing = |c: &Chain, theirs: &mut Vec<(usize, Vec2, Vec2, Vec2, Vec2)>| {
+        let mut best: Option<RingsCrossing> = None;
+        let r = c.part as usize;
+        for d in tree.locate_in_envelope_intersecting(&rstar::RTreeObject::envelope(c)) {
+            if d.id < c.id {
+                continue;
+            }
+            let s = d.part as usize;
+            theirs.clear();
+            theirs.extend((d.start..d.start + d.len).filter_map(|l| {
+                let (a, b) = edge(s, l as usize);
+                let (lo, hi) = edge_box(a, b);
+                crate::geometry::boxes_meet(lo, hi, c.lo, c.hi)
+                    .then_some((l as usize, a, b, lo, hi))
+            }));
+            for k in c.start as usize..(c.start + c.len) as usize {
+                let (a, b) = edge(r, k);
+                let (lo, hi) = edge_box(a, b);
+                if !crate::geometry::boxes_meet(lo, hi, d.lo, d.hi) {
                     continue;
                 }
-                let s = d.part as usize;
-                theirs.clear();
-                for l in d.start as usize..(d.start + d.len) as usize {
-                    let (a, b) = edge(s, l);
-                    let (lo, hi) = (
-                        Vec2::new(a.x.min(b.x), a.y.min(b.y)),
-                        Vec2::new(a.x.max(b.x), a.y.max(b.y)),
-                    );
-                    if crate::geometry::boxes_meet(lo, hi, c.lo, c.hi) {
-                        theirs.push((l, a, b, lo, hi));
-                    }
-                }
-                for k in c.start as usize..(c.start + c.len) as usize {
-                    let (a, b) = edge(r, k);
-                    let (lo, hi) = (
-                        Vec2::new(a.x.min(b.x), a.y.min(b.y)),
-                        Vec2::new(a.x.max(b.x), a.y.max(b.y)),
-                    );
-                    if !crate::geometry::boxes_meet(lo, hi, d.lo, d.hi) {
+                for &(l, fa, fb, flo, fhi) in theirs.iter() {
+                    // Each pair once, the lower edge first; in one chain, later edges only.
+                    let pair = ((r, k), (s, l));
+                    if (s == r && (l <= k || adjacent(r, k, l)))
+                        || !crate::geometry::boxes_meet(lo, hi, flo, fhi)
+                        || best.is_some_and(|b| b <= pair)
+                    {
                         continue;
                     }
-                    for &(l, fa, fb, flo, fhi) in &theirs {
-                        // Each pair once, the lower edge first; in one chain, later edges only.
-                        if (s == r && (l <= k || adjacent(r, k, l)))
-                            || !crate::geometry::boxes_meet(lo, hi, flo, fhi)
-                        {
-                            continue;
-                        }
-                        let pair = ((r, k), (s, l));
-                        if best.is_some_and(|b| b <= pair) {
-                            continue;
-                        }
-                        if crate::geometry::segments_intersect(a, b, fa, fb) {
-                            best = Some(pair);
-                        }
+                    if crate::geometry::segments_intersect(a, b, fa, fb) {
+                        best = Some(pair);
                     }
                 }
             }
-            // Every pair whose lower edge is in this chain was compared: a crossing found here
-            // comes before any whose lower edge is in a later chain.
-            if best.is_some() {
-                return best;
-            }
         }
-        None
+        best
+    };
+    // The first crossing whose lower edge is in one of `chains`: a chain's crossings come
+    // before any whose lower edge is in a later chain, so the first chain with one ends it.
+    let scan = |chains: &[Chain]| {
+        let mut theirs = Vec::with_capacity(CROSSING_CHAIN_EDGES);
+        chains.iter().find_map(|c| chain_crossing(c, &mut theirs))
     };
     // A large ring's chains in two halves on two threads (the tree is shared, read only):
     // the first half's crossing, if any, comes before every one of the second's. A
